@@ -1,0 +1,46 @@
+//! `pfbench`: Projective Fluids simulations and solver comparisons from the command line.
+
+mod builtin;
+mod meta;
+mod output;
+mod report;
+mod run;
+mod solvers;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Projective Fluids solver benchmark.
+#[derive(Parser)]
+#[command(version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate one scene with one solver; writes steps.csv and summary.json.
+    Run(run::RunArgs),
+    /// List the solvers, their parameters and defaults.
+    Solvers,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(args) => run::run(args).map(|status| match status {
+            run::RunStatus::Completed => ExitCode::SUCCESS,
+            _ => ExitCode::from(2),
+        }),
+        Command::Solvers => {
+            solvers::print();
+            Ok(ExitCode::SUCCESS)
+        }
+    };
+    result.unwrap_or_else(|e| {
+        eprintln!("error: {e:#}");
+        ExitCode::FAILURE
+    })
+}

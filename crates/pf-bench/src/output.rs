@@ -1,0 +1,59 @@
+//! Result directories (DESIGN 6): a new directory per run, never overwritten without
+//! `--force`; files written atomically through a temporary file and a rename.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+
+/// Creates the result directory `dir`: it must not exist, or be empty, unless `force`.
+pub fn create_result_dir(dir: &Path, force: bool) -> Result<()> {
+    if dir.exists() {
+        let empty = std::fs::read_dir(dir)
+            .with_context(|| format!("{}: cannot read the output directory", dir.display()))?
+            .next()
+            .is_none();
+        if !empty && !force {
+            bail!(
+                "{}: the output directory exists and is not empty; pass --force to overwrite",
+                dir.display()
+            );
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the output directory", dir.display()))
+}
+
+/// A fresh directory under `results/runs/` named after the scene, the solver and the time.
+pub fn scratch_dir(scene: &str, solver: &str) -> PathBuf {
+    let stamp = humantime::format_rfc3339_seconds(std::time::SystemTime::now())
+        .to_string()
+        .replace(':', "-");
+    let clean = |s: &str| -> String {
+        s.chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || "-_.=".contains(c) {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    };
+    let base = format!("{}-{}-{stamp}", clean(scene), clean(solver));
+    // Two runs in the same second get distinct directories.
+    (0..)
+        .map(|k| match k {
+            0 => PathBuf::from("results/runs").join(&base),
+            k => PathBuf::from("results/runs").join(format!("{base}-{k}")),
+        })
+        .find(|p| !p.exists())
+        .unwrap_or_default()
+}
+
+/// Writes `contents` to `path` atomically (a temporary file in the same directory, renamed).
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, contents).with_context(|| format!("{}: cannot write", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("{}: cannot rename into place", path.display()))
+}

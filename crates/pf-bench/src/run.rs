@@ -1,0 +1,280 @@
+//! `pfbench run`: one simulation of a scene with one solver, with a progress bar, a printed
+//! summary, `steps.csv` written as the run goes and `summary.json` at the end.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use pf_core::{Solver, StepRecord};
+use pf_scenes::{Scene, World};
+use serde::Serialize;
+
+use crate::meta::{Metadata, peak_rss_mib};
+use crate::output::{create_result_dir, scratch_dir};
+use crate::report::{RunFigures, StepsCsv, write_json};
+
+/// The solver used when neither `--solver` nor the scene names one.
+pub const DEFAULT_SOLVER: &str = "diagonal";
+
+/// Options of `pfbench run`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct RunArgs {
+    /// Scene file (JSON); without it, the built-in small dam break (about 5,000 particles).
+    pub scene: Option<PathBuf>,
+    /// Solver spec (see `pfbench solvers`); default: the scene's `solver`, else `diagonal`.
+    #[arg(long)]
+    pub solver: Option<String>,
+    /// Number of time steps; default: the scene's `steps`.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub steps: Option<u64>,
+    /// Worker threads; default: every logical CPU.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub threads: Option<u64>,
+    /// Steps left out of the timing figures (they stay in steps.csv).
+    #[arg(long, default_value_t = 2)]
+    pub warmup: usize,
+    /// Output directory; default: a new directory under results/runs/.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress bar and no summary on the terminal.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// Every step was done.
+    Completed,
+    /// A value became NaN or infinite; the run stopped at that step.
+    Diverged,
+    /// The solver failed; the run stopped.
+    Failed,
+}
+
+/// `summary.json`.
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    status: RunStatus,
+    message: Option<String>,
+    scene_name: &'a str,
+    scene_file: Option<String>,
+    solver: SolverInfo,
+    fluid_particles: usize,
+    boundary_particles: usize,
+    figures: RunFigures,
+    peak_rss_mib: Option<f64>,
+    metadata: Metadata,
+    scene: Scene,
+}
+
+/// The solver as resolved from its spec: every parameter written out.
+#[derive(Debug, Serialize)]
+pub struct SolverInfo {
+    /// The spec as given.
+    pub spec: String,
+    /// The backend name.
+    pub backend: String,
+    /// The backend's parameters.
+    pub backend_params: std::collections::BTreeMap<String, String>,
+    /// The accelerator name, if any.
+    pub accelerator: Option<String>,
+    /// The accelerator's parameters.
+    pub accelerator_params: std::collections::BTreeMap<String, String>,
+}
+
+impl SolverInfo {
+    /// Parses and builds a spec, keeping its resolved parameters for the reports.
+    pub fn build(spec: &str) -> Result<(Self, Solver)> {
+        let resolved = pf_solvers::resolve(spec).context("--solver")?;
+        let solver = pf_solvers::from_spec(spec).context("--solver")?;
+        let params = |p: &pf_solvers::spec::Part| {
+            p.values
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.clone()))
+                .collect()
+        };
+        let info = Self {
+            spec: solver.spec.clone(),
+            backend: resolved.backend.entry.name.to_string(),
+            backend_params: params(&resolved.backend),
+            accelerator: resolved
+                .accelerator
+                .as_ref()
+                .map(|a| a.entry.name.to_string()),
+            accelerator_params: resolved
+                .accelerator
+                .as_ref()
+                .map(params)
+                .unwrap_or_default(),
+        };
+        Ok((info, solver))
+    }
+}
+
+fn load_scene(path: Option<&Path>) -> Result<(Scene, Option<String>)> {
+    match path {
+        Some(p) => Ok((pf_scenes::load(p)?, Some(p.display().to_string()))),
+        None => Ok((crate::builtin::default_scene()?, None)),
+    }
+}
+
+/// A thread pool of `threads` workers (default: every logical CPU).
+pub fn thread_pool(threads: Option<u64>) -> Result<rayon::ThreadPool> {
+    let n = threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    );
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .context("cannot start the worker threads")
+}
+
+fn progress(steps: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(steps as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} steps  {msg}  [{elapsed_precise}, eta {eta}]",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// Runs `pfbench run`; returns the run's status.
+pub fn run(args: &RunArgs) -> Result<RunStatus> {
+    let (scene, scene_file) = load_scene(args.scene.as_deref())?;
+    let spec = args
+        .solver
+        .clone()
+        .or_else(|| scene.solver.clone())
+        .unwrap_or_else(|| DEFAULT_SOLVER.to_string());
+    let (solver_info, mut solver) = SolverInfo::build(&spec)?;
+    let steps = args.steps.map_or(scene.steps, |s| s as usize);
+    let pool = thread_pool(args.threads)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| scratch_dir(&scene.name, &solver_info.spec));
+    create_result_dir(&out, args.force)?;
+    let metadata = Metadata::collect(pool.current_num_threads());
+
+    let world = World::build(&scene);
+    let (fluid_n, boundary_n) = (world.fluid.len(), world.boundary.len());
+    if !args.quiet {
+        eprintln!(
+            "{}: {fluid_n} fluid and {boundary_n} boundary particles, solver {}, {} steps, {} threads",
+            scene.name, solver_info.spec, steps, metadata.threads
+        );
+    }
+    let mut csv = StepsCsv::create(&out.join("steps.csv"))?;
+    let bar = progress(steps, args.quiet);
+    let plain_every = (!args.quiet && bar.is_hidden()).then(|| (steps / 10).max(1));
+
+    let (records, status, message) = pool.install(|| -> Result<_> {
+        let mut stepper = world.into_stepper();
+        let mut records: Vec<StepRecord> = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            let record = match stepper.step(&mut solver) {
+                Ok(r) => r,
+                Err(e) => {
+                    let msg = format!("step {}: {e}", stepper.steps() + 1);
+                    return Ok((records, RunStatus::Failed, Some(msg)));
+                }
+            };
+            csv.push(&record)?;
+            let line = format!(
+                "{:.1} ms/step, {} outer it., density error {:.3}%",
+                record.total_ms(),
+                record.outer_iterations,
+                100.0 * record.density_error_mean
+            );
+            bar.set_message(line.clone());
+            bar.inc(1);
+            if let Some(every) = plain_every
+                && record.step % every == 0
+            {
+                eprintln!("  step {}/{steps}: {line}", record.step);
+            }
+            let diverged = record.non_finite();
+            records.push(record);
+            if diverged {
+                let msg = format!(
+                    "NaN or infinite positions in step {} (outer iteration {}); the run stopped",
+                    records.len(),
+                    records.last().map_or(0, |r| r.outer_iterations)
+                );
+                return Ok((records, RunStatus::Diverged, Some(msg)));
+            }
+        }
+        Ok((records, RunStatus::Completed, None))
+    })?;
+    bar.finish_and_clear();
+
+    let figures = RunFigures::of(&records, args.warmup);
+    let summary = Summary {
+        status,
+        message: message.clone(),
+        scene_name: &scene.name,
+        scene_file,
+        solver: solver_info,
+        fluid_particles: fluid_n,
+        boundary_particles: boundary_n,
+        figures,
+        peak_rss_mib: peak_rss_mib(),
+        metadata,
+        scene: scene.resolved(),
+    };
+    write_json(&out.join("summary.json"), &summary)?;
+    if !args.quiet {
+        print_summary(&summary, &out);
+    }
+    if let Some(m) = message {
+        if status == RunStatus::Failed {
+            bail!("{m}");
+        }
+        eprintln!("warning: {m}");
+    }
+    Ok(status)
+}
+
+fn print_summary(s: &Summary, out: &Path) {
+    let f = &s.figures;
+    println!("{} with {}: {:?}", s.scene_name, s.solver.spec, s.status);
+    println!(
+        "  particles: {} fluid, {} boundary; {} steps, {:.4} s simulated",
+        s.fluid_particles, s.boundary_particles, f.steps, f.simulated_time_s
+    );
+    println!(
+        "  ms per step: mean {:.2}, median {:.2} (without {} warm-up steps); {:.0} ms per simulated s",
+        f.mean_ms_per_step, f.median_ms_per_step, f.warmup_steps, f.ms_per_simulated_s
+    );
+    println!(
+        "  split (mean ms): neighbour search {:.2}, local {:.2}, global {:.2}, other {:.2}",
+        f.mean_neighbour_ms, f.mean_local_ms, f.mean_global_ms, f.mean_other_ms
+    );
+    println!(
+        "  outer iterations per step {:.2} ({} steps at K_max), inner {:.2}",
+        f.outer_iterations_per_step, f.steps_at_max_iterations, f.inner_iterations_per_step
+    );
+    println!(
+        "  density error: mean {:.4}%, max {:.4}%; max speed {:.3} m/s; escaped {}",
+        100.0 * f.density_error_mean,
+        100.0 * f.density_error_max,
+        f.max_speed_m_s,
+        f.max_escaped
+    );
+    if let Some(rss) = s.peak_rss_mib {
+        println!("  peak memory {rss:.1} MiB");
+    }
+    println!("  wrote {}/steps.csv and summary.json", out.display());
+}

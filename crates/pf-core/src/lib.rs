@@ -1,0 +1,28 @@
+//! pf-core: the physics of Projective Fluids (DESIGN.md section 2), without file I/O or printing.
+//!
+//! Kernel, neighbour grid, density constraint and local projection, the PD global system,
+//! the time step of the paper's Algorithm 1 with the common stop rule, and per-step metrics.
+
+pub mod constraint;
+pub mod density;
+pub mod grid;
+pub mod kernel;
+pub mod metrics;
+pub mod morton;
+pub mod neighbours;
+pub mod parallel;
+pub mod particles;
+pub mod solver;
+pub mod step;
+pub mod system;
+
+/// A position, velocity or displacement in 3D (SI units).
+pub type Vec3 = nalgebra::Vector3<f64>;
+
+pub use constraint::{LocalProjection, Relaxation};
+pub use kernel::CubicSpline;
+pub use metrics::{StepRecord, StepStatus};
+pub use particles::{Aabb, Boundary, Fluid};
+pub use solver::{Accelerator, GlobalSolver, InnerStats, SolveError, Solver};
+pub use step::{Scheme, StepError, Stepper, StopRule, TimeStepControl};
+pub use system::{DiagonalSolve, Formulation, GlobalSystem};

@@ -1,0 +1,83 @@
+//! The per-step metrics record (DESIGN 5): wall-time split, iteration counts, stop residual,
+//! density error, speed, time step and the NaN and escape flags.
+
+use std::time::{Duration, Instant};
+
+/// How a time step ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepStatus {
+    /// The stop rule was met.
+    Converged,
+    /// `K_max` outer iterations were done without meeting the stop rule.
+    MaxIterations,
+    /// A position became NaN or infinite; the state is not usable any more.
+    NonFinite,
+}
+
+/// Everything measured in one time step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepRecord {
+    /// Step number, from 1.
+    pub step: usize,
+    /// Simulated time at the end of the step (s).
+    pub time: f64,
+    /// Time step size used (s).
+    pub h: f64,
+    /// Wall time of the neighbour search (ms).
+    pub neighbour_ms: f64,
+    /// Wall time of all local steps (ms).
+    pub local_ms: f64,
+    /// Wall time of all global steps, including the backend's per-step preparation (ms).
+    pub global_ms: f64,
+    /// Wall time of everything else: inertial target, acceleration, stop test, velocity
+    /// update, density error, reordering (ms).
+    pub other_ms: f64,
+    /// Outer (local/global) iterations.
+    pub outer_iterations: usize,
+    /// Inner iterations of the global solver, summed over the outer iterations.
+    pub inner_iterations: usize,
+    /// The last outer iteration's `max_j |X_j(k+1) - X_j(k)| / d` (compare with tau).
+    pub stop_residual: f64,
+    /// How the step ended.
+    pub status: StepStatus,
+    /// Mean of `C_i = max(rho_i/rho0 - 1, 0)` over the fluid at the end of the step.
+    pub density_error_mean: f64,
+    /// Max of `C_i` at the end of the step.
+    pub density_error_max: f64,
+    /// Largest fluid speed at the end of the step (m/s).
+    pub max_speed: f64,
+    /// Fluid particles outside the container at the end of the step.
+    pub escaped: usize,
+}
+
+impl StepRecord {
+    /// Total wall time of the step (ms).
+    pub fn total_ms(&self) -> f64 {
+        self.neighbour_ms + self.local_ms + self.global_ms + self.other_ms
+    }
+
+    /// Whether any value became NaN or infinite.
+    pub fn non_finite(&self) -> bool {
+        self.status == StepStatus::NonFinite
+    }
+}
+
+/// Accumulates the wall time of one stage over many calls.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StageTimer(Duration);
+
+impl StageTimer {
+    /// Runs `f`, adding its wall time to this stage.
+    #[inline]
+    pub fn time<T>(&mut self, f: impl FnOnce() -> T) -> T {
+        let start = Instant::now();
+        let out = f();
+        self.0 += start.elapsed();
+        out
+    }
+
+    /// The accumulated time in milliseconds.
+    pub fn ms(&self) -> f64 {
+        self.0.as_secs_f64() * 1e3
+    }
+}

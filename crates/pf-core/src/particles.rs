@@ -1,0 +1,121 @@
+//! Particle sets: the fluid (positions, velocities and a stable id per particle, stored as
+//! tight vectors) and the fixed Akinci boundary (positions and `psi`, DESIGN 2).
+
+use crate::Vec3;
+
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// The lower corner.
+    pub min: Vec3,
+    /// The upper corner.
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// The box spanned by two corners.
+    pub fn new(min: Vec3, max: Vec3) -> Self {
+        Self { min, max }
+    }
+
+    /// The smallest box holding every point, or `None` for no points.
+    pub fn around(points: &[Vec3]) -> Option<Self> {
+        let first = *points.first()?;
+        Some(points.iter().fold(Self::new(first, first), |b, p| {
+            Self::new(b.min.inf(p), b.max.sup(p))
+        }))
+    }
+
+    /// The smallest box holding both boxes.
+    pub fn union(&self, other: &Self) -> Self {
+        Self::new(self.min.inf(&other.min), self.max.sup(&other.max))
+    }
+
+    /// The box grown by `margin` on every side.
+    pub fn expanded(&self, margin: f64) -> Self {
+        let m = Vec3::repeat(margin);
+        Self::new(self.min - m, self.max + m)
+    }
+
+    /// Whether `p` lies inside or on the box (false for NaN).
+    pub fn contains(&self, p: &Vec3) -> bool {
+        (0..3).all(|a| p[a] >= self.min[a] && p[a] <= self.max[a])
+    }
+}
+
+/// The fluid particles, in their current memory order (see `morton`); `id` maps each slot to
+/// the particle's stable id, the index it had when the scene was built.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Fluid {
+    /// Positions.
+    pub x: Vec<Vec3>,
+    /// Velocities.
+    pub v: Vec<Vec3>,
+    /// Stable particle id of each slot.
+    pub id: Vec<u32>,
+}
+
+impl Fluid {
+    /// Particles at `x` with velocities `v`, ids in the given order.
+    pub fn new(x: Vec<Vec3>, v: Vec<Vec3>) -> Self {
+        debug_assert_eq!(x.len(), v.len());
+        let id = (0..x.len() as u32).collect();
+        Self { x, v, id }
+    }
+
+    /// Number of fluid particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are no fluid particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Positions indexed by stable id (what every output uses).
+    pub fn positions_by_id(&self) -> Vec<Vec3> {
+        self.by_id(&self.x)
+    }
+
+    /// Velocities indexed by stable id.
+    pub fn velocities_by_id(&self) -> Vec<Vec3> {
+        self.by_id(&self.v)
+    }
+
+    fn by_id(&self, values: &[Vec3]) -> Vec<Vec3> {
+        let mut out = vec![Vec3::zeros(); values.len()];
+        for (slot, &id) in self.id.iter().enumerate() {
+            out[id as usize] = values[slot];
+        }
+        out
+    }
+
+    /// Reorders every array by `order` (slot `k` takes the particle at `order[k]`).
+    pub fn permute(&mut self, order: &[u32]) {
+        self.x = order.iter().map(|&i| self.x[i as usize]).collect();
+        self.v = order.iter().map(|&i| self.v[i as usize]).collect();
+        self.id = order.iter().map(|&i| self.id[i as usize]).collect();
+    }
+}
+
+/// Fixed boundary particles with their Akinci weights `psi_b = rho0 / sum_b' W_bb'` (DESIGN 2).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Boundary {
+    /// Positions.
+    pub x: Vec<Vec3>,
+    /// Akinci `psi` (a mass-like weight in kg).
+    pub psi: Vec<f64>,
+}
+
+impl Boundary {
+    /// Number of boundary particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are no boundary particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+}

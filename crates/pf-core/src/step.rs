@@ -1,0 +1,413 @@
+//! One time step of Projective Fluids (DESIGN 2, the paper's Algorithm 1): inertial target
+//! with gravity applied once, one neighbour search, outer local/global iterations under the
+//! common stop rule `max_j |X_j(k+1) - X_j(k)| < tau d` (capped at `K_max`), velocity update,
+//! optional XSPH viscosity, and the next time step by CFL or a fixed `h`.
+//!
+//! The outer iterates are kept as displacements `D = X - x` from the step's start positions:
+//! the global system is affine, so `A D = b(P) - A x` is the same gather with displacements in
+//! place of positions, and `v = D / h` then carries no cancellation error of `(x + D) - x`.
+
+use rayon::prelude::*;
+
+use crate::constraint::{ConstraintSet, LocalProjection, Projections};
+use crate::density::{boundary_psi, densities};
+use crate::metrics::{StageTimer, StepRecord, StepStatus};
+use crate::morton::morton_order;
+use crate::neighbours::{NeighbourSearch, Neighbours};
+use crate::parallel::{deterministic_sum, max_and_finite};
+use crate::solver::{SolveError, Solver};
+use crate::system::{Formulation, GlobalSystem};
+use crate::{Aabb, Boundary, CubicSpline, Fluid, Vec3};
+
+/// The common stop rule of the outer iterations (DESIGN 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StopRule {
+    /// Stop when the largest displacement of an outer iteration is below `tau * d`.
+    pub tau: f64,
+    /// `K_max`, the cap on outer iterations per step.
+    pub max_iterations: usize,
+}
+
+/// How the time step size is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TimeStepControl {
+    /// A fixed `h` (s).
+    Fixed(f64),
+    /// `h = clamp(cfl * 0.4 * d / max|v|, min, max)` (DESIGN 2, step 5).
+    Cfl {
+        /// The CFL number.
+        cfl: f64,
+        /// Smallest h (s).
+        min: f64,
+        /// Largest h (s), also used while nothing moves.
+        max: f64,
+    },
+}
+
+/// The physical and numerical parameters of a simulation (resolved from a scene).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scheme {
+    /// Particle radius `r` (m); spacing `d = 2r`, support `H = 4r`.
+    pub particle_radius: f64,
+    /// Rest density `rho0` (kg/m^3).
+    pub rest_density: f64,
+    /// Gravity (m/s^2).
+    pub gravity: Vec3,
+    /// Constraint stiffness `k`; the constraint weight is `w = h^2 k`.
+    pub stiffness: f64,
+    /// The global system's formulation.
+    pub formulation: Formulation,
+    /// The local projection.
+    pub projection: LocalProjection,
+    /// The outer stop rule.
+    pub stop: StopRule,
+    /// The time step control.
+    pub time_step: TimeStepControl,
+    /// XSPH viscosity coefficient (0 for none).
+    pub viscosity: f64,
+    /// Reorder the fluid along the Morton curve every this many steps (0: never).
+    pub reorder_interval: usize,
+    /// The container; fluid outside it counts as escaped.
+    pub container: Option<Aabb>,
+}
+
+impl Scheme {
+    /// Lattice spacing `d = 2r`.
+    pub fn spacing(&self) -> f64 {
+        2.0 * self.particle_radius
+    }
+
+    /// Kernel support `H = 4r`.
+    pub fn support(&self) -> f64 {
+        4.0 * self.particle_radius
+    }
+
+    /// Fluid particle mass `m = rho0 * 0.8 d^3` (DESIGN 2).
+    pub fn particle_mass(&self) -> f64 {
+        self.rest_density * 0.8 * self.spacing().powi(3)
+    }
+}
+
+/// Errors of a time step.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum StepError {
+    /// The global solver failed.
+    #[error("global solve failed: {0}")]
+    Solve(#[from] SolveError),
+}
+
+/// Work buffers of a step, kept between steps so that stepping does not allocate.
+#[derive(Default)]
+struct Work {
+    /// Inertial target displacement `s - x = h v + h^2 g`.
+    target: Vec<Vec3>,
+    /// Absolute positions `x + D` of the current iterate (the local step's input).
+    positions: Vec<Vec3>,
+    previous: Vec<Vec3>,
+    current: Vec<Vec3>,
+    next: Vec<Vec3>,
+    rhs: Vec<Vec3>,
+    projections: Projections,
+    density: Vec<f64>,
+    diagonal: Vec<f64>,
+}
+
+/// A running simulation: the state, the fixed boundary and everything a step reuses.
+pub struct Stepper {
+    scheme: Scheme,
+    kernel: CubicSpline,
+    fluid: Fluid,
+    boundary: Boundary,
+    search: NeighbourSearch,
+    neighbours: Neighbours,
+    work: Work,
+    steps: usize,
+    time: f64,
+}
+
+impl Stepper {
+    /// A simulation of `fluid` inside the fixed boundary particles at `boundary_x`; computes
+    /// the boundary's `psi` and sorts it into its grid once.
+    pub fn new(scheme: Scheme, fluid: Fluid, boundary_x: Vec<Vec3>) -> Self {
+        let kernel = CubicSpline::new(scheme.support());
+        let psi = boundary_psi(&boundary_x, scheme.rest_density, &kernel);
+        let boundary = Boundary { x: boundary_x, psi };
+        let boxes = [
+            scheme.container,
+            Aabb::around(&fluid.x),
+            Aabb::around(&boundary.x),
+        ];
+        let domain = boxes
+            .into_iter()
+            .flatten()
+            .reduce(|a, b| a.union(&b))
+            .unwrap_or(Aabb::new(Vec3::zeros(), Vec3::zeros()))
+            .expanded(scheme.support());
+        let search = NeighbourSearch::new(&domain, scheme.support(), &boundary.x);
+        Self {
+            scheme,
+            kernel,
+            fluid,
+            boundary,
+            search,
+            neighbours: Neighbours::default(),
+            work: Work::default(),
+            steps: 0,
+            time: 0.0,
+        }
+    }
+
+    /// The parameters.
+    pub fn scheme(&self) -> &Scheme {
+        &self.scheme
+    }
+
+    /// The fluid state (in memory order; use its `id` for stable output).
+    pub fn fluid(&self) -> &Fluid {
+        &self.fluid
+    }
+
+    /// The boundary particles.
+    pub fn boundary(&self) -> &Boundary {
+        &self.boundary
+    }
+
+    /// The neighbourhoods of the last step.
+    pub fn neighbours(&self) -> &Neighbours {
+        &self.neighbours
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps done so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The size of the next time step.
+    pub fn next_h(&self) -> f64 {
+        match self.scheme.time_step {
+            TimeStepControl::Fixed(h) => h,
+            TimeStepControl::Cfl { cfl, min, max } => {
+                let (vmax, _) = max_and_finite(self.fluid.len(), |i| self.fluid.v[i].norm());
+                if vmax > 0.0 {
+                    (cfl * 0.4 * self.scheme.spacing() / vmax).clamp(min, max)
+                } else {
+                    max
+                }
+            }
+        }
+    }
+
+    /// Advances the simulation by one time step with `solver`.
+    pub fn step(&mut self, solver: &mut Solver) -> Result<StepRecord, StepError> {
+        let h = self.next_h();
+        let n = self.fluid.len();
+        let [mut neighbour_t, mut local_t, mut global_t, mut other_t] = [StageTimer::default(); 4];
+        other_t.time(|| self.prepare_targets(h));
+        neighbour_t.time(|| {
+            self.search
+                .search(&self.work.positions, &self.boundary.x, &mut self.neighbours)
+        });
+
+        let mass = self.scheme.particle_mass();
+        let weight = h * h * self.scheme.stiffness;
+        let system = GlobalSystem::new(
+            self.scheme.formulation,
+            weight,
+            mass,
+            &self.neighbours,
+            std::mem::take(&mut self.work.diagonal),
+        );
+        let constraints = ConstraintSet {
+            mass,
+            rest_density: self.scheme.rest_density,
+            kernel: &self.kernel,
+            neighbours: &self.neighbours,
+            boundary_x: &self.boundary.x,
+            psi: &self.boundary.psi,
+        };
+        global_t.time(|| solver.backend.prepare(&system))?;
+        if let Some(acc) = solver.accelerator.as_mut() {
+            acc.begin_step();
+        }
+
+        let w = &mut self.work;
+        let tolerance = self.scheme.stop.tau * self.scheme.spacing();
+        let (mut outer, mut inner, mut residual) = (0, 0, 0.0);
+        let mut status = StepStatus::MaxIterations;
+        while outer < self.scheme.stop.max_iterations {
+            local_t.time(|| {
+                if outer > 0 {
+                    absolute(&self.fluid.x, &w.current, &mut w.positions);
+                }
+                constraints.project(&self.scheme.projection, &w.positions, &mut w.projections)
+            });
+            let stats = global_t.time(|| {
+                system.rhs(&w.target, &w.current, &w.projections, &mut w.rhs);
+                w.next.copy_from_slice(&w.current);
+                solver.backend.solve(&system, &w.rhs, &mut w.next)
+            })?;
+            inner += stats.iterations;
+            let (displacement, finite) = other_t.time(|| {
+                if let Some(acc) = solver.accelerator.as_mut() {
+                    acc.accelerate(outer, &mut w.next, &w.current, &w.previous);
+                }
+                let (current, next) = (&w.current, &w.next);
+                let result = max_and_finite(n, |j| (next[j] - current[j]).norm());
+                std::mem::swap(&mut w.previous, &mut w.current);
+                std::mem::swap(&mut w.current, &mut w.next);
+                result
+            });
+            outer += 1;
+            residual = displacement / self.scheme.spacing();
+            if !finite {
+                status = StepStatus::NonFinite;
+                residual = f64::NAN;
+                break;
+            }
+            if displacement < tolerance {
+                status = StepStatus::Converged;
+                break;
+            }
+        }
+        w.diagonal = system.into_buffer();
+
+        let (density_error_mean, density_error_max, max_speed, escaped) =
+            other_t.time(|| self.finish(h));
+        self.steps += 1;
+        self.time += h;
+        Ok(StepRecord {
+            step: self.steps,
+            time: self.time,
+            h,
+            neighbour_ms: neighbour_t.ms(),
+            local_ms: local_t.ms(),
+            global_ms: global_t.ms(),
+            other_ms: other_t.ms(),
+            outer_iterations: outer,
+            inner_iterations: inner,
+            stop_residual: residual,
+            status,
+            density_error_mean,
+            density_error_max,
+            max_speed,
+            escaped,
+        })
+    }
+
+    /// Reorders the fluid along the Morton curve when due, then sets the inertial target
+    /// `s = x + h v + h^2 g` (gravity's only entry) and the start iterates `X(0) = X(-1) = s`,
+    /// as displacements from `x`.
+    fn prepare_targets(&mut self, h: f64) {
+        let every = self.scheme.reorder_interval;
+        if every > 0 && self.steps.is_multiple_of(every) {
+            let order = morton_order(self.search.geometry(), &self.fluid.x);
+            self.fluid.permute(&order);
+        }
+        let g = self.scheme.gravity * (h * h);
+        let w = &mut self.work;
+        w.target.clear();
+        w.target
+            .par_extend(self.fluid.v.par_iter().map(|v| v * h + g));
+        for buffer in [&mut w.previous, &mut w.current, &mut w.next, &mut w.rhs] {
+            buffer.clear();
+            buffer.extend_from_slice(&w.target);
+        }
+        absolute(&self.fluid.x, &w.target, &mut w.positions);
+    }
+
+    /// `v = D / h`, `x = x + D`, then XSPH viscosity; returns the mean and max density
+    /// error, the max speed and the number of escaped particles.
+    fn finish(&mut self, h: f64) -> (f64, f64, f64, usize) {
+        let n = self.fluid.len();
+        let w = &mut self.work;
+        let fluid = &mut self.fluid;
+        fluid
+            .v
+            .par_iter_mut()
+            .zip(fluid.x.par_iter_mut().zip(w.current.par_iter()))
+            .for_each(|(v, (x, d))| {
+                *v = d / h;
+                *x += d;
+            });
+        let mass = self.scheme.particle_mass();
+        densities(
+            &fluid.x,
+            mass,
+            &self.neighbours,
+            &self.boundary.x,
+            &self.boundary.psi,
+            &self.kernel,
+            &mut w.density,
+        );
+        if self.scheme.viscosity > 0.0 {
+            xsph(
+                self.scheme.viscosity,
+                mass,
+                &self.kernel,
+                &self.neighbours,
+                fluid,
+                &w.density,
+                &mut w.next,
+            );
+        }
+        let rho0 = self.scheme.rest_density;
+        let error = |i: usize| (w.density[i] / rho0 - 1.0).max(0.0);
+        let mean = if n > 0 {
+            deterministic_sum(n, error) / n as f64
+        } else {
+            0.0
+        };
+        let (max, finite) = max_and_finite(n, error);
+        let (speed, speed_finite) = max_and_finite(n, |i| fluid.v[i].norm());
+        let escaped = match &self.scheme.container {
+            Some(b) => fluid.x.par_iter().filter(|p| !b.contains(p)).count(),
+            None => 0,
+        };
+        let nan_or = |v: f64, ok: bool| if ok { v } else { f64::NAN };
+        (
+            mean,
+            nan_or(max, finite),
+            nan_or(speed, speed_finite),
+            escaped,
+        )
+    }
+}
+
+/// `out = x + d`: absolute positions of a displacement iterate.
+fn absolute(x: &[Vec3], d: &[Vec3], out: &mut Vec<Vec3>) {
+    out.clear();
+    out.par_extend(x.par_iter().zip(d.par_iter()).map(|(x, d)| x + d));
+}
+
+/// XSPH viscosity: `v_i += c sum_j (m / rho_j) (v_j - v_i) W_ij`, with `scratch` for the new
+/// velocities.
+fn xsph(
+    c: f64,
+    mass: f64,
+    kernel: &CubicSpline,
+    neighbours: &Neighbours,
+    fluid: &mut Fluid,
+    density: &[f64],
+    scratch: &mut Vec<Vec3>,
+) {
+    let (x, v) = (&fluid.x, &fluid.v);
+    scratch.clear();
+    scratch.par_extend((0..fluid.len()).into_par_iter().map(|i| {
+        let correction: Vec3 = neighbours
+            .fluid
+            .row(i)
+            .iter()
+            .map(|&j| {
+                let j = j as usize;
+                (v[j] - v[i]) * (mass / density[j] * kernel.w((x[i] - x[j]).norm()))
+            })
+            .sum();
+        v[i] + correction * c
+    }));
+    std::mem::swap(&mut fluid.v, scratch);
+}

@@ -1,0 +1,261 @@
+//! The scene file format (DESIGN 4). Every default lives here, in one place, and README.md's
+//! scene table lists the same values. Unknown keys are errors; absent optional parts are
+//! not built.
+
+use serde::{Deserialize, Serialize};
+
+/// Default values of every optional key.
+pub mod defaults {
+    /// `rest_density` (kg/m^3).
+    pub const REST_DENSITY: f64 = 1000.0;
+    /// `gravity` (m/s^2).
+    pub const GRAVITY: [f64; 3] = [0.0, -9.81, 0.0];
+    /// `stiffness` (the PD constraint weight is `w = h^2 k`).
+    pub const STIFFNESS: f64 = 50_000.0;
+    /// `time_step.cfl`.
+    pub const CFL: f64 = 0.5;
+    /// `time_step.min` (s).
+    pub const H_MIN: f64 = 1e-4;
+    /// `time_step.max` (s).
+    pub const H_MAX: f64 = 5e-3;
+    /// `stop.tau`: stop when `max_j |X_j(k+1) - X_j(k)| < tau * d`.
+    pub const TAU: f64 = 1e-3;
+    /// `stop.max_iterations` (`K_max`).
+    pub const MAX_OUTER_ITERATIONS: usize = 100;
+    /// `projection.tolerance`: the local projection stops when `C <= tolerance`.
+    pub const PROJECTION_TOLERANCE: f64 = 1e-14;
+    /// `projection.max_iterations`: updates per constraint per local step.
+    pub const PROJECTION_MAX_ITERATIONS: usize = 10;
+    /// `projection.epsilon`: regulariser of lambda's denominator (1/m^2).
+    pub const PROJECTION_EPSILON: f64 = 1e-6;
+    /// `viscosity` (XSPH coefficient; 0 = none).
+    pub const VISCOSITY: f64 = 0.0;
+    /// `reorder_interval` (steps between Morton reorderings; 0 = never).
+    pub const REORDER_INTERVAL: usize = 10;
+    /// `steps`.
+    pub const STEPS: usize = 100;
+}
+
+fn rest_density() -> f64 {
+    defaults::REST_DENSITY
+}
+fn gravity() -> [f64; 3] {
+    defaults::GRAVITY
+}
+fn stiffness() -> f64 {
+    defaults::STIFFNESS
+}
+fn viscosity() -> f64 {
+    defaults::VISCOSITY
+}
+fn reorder_interval() -> usize {
+    defaults::REORDER_INTERVAL
+}
+fn steps() -> usize {
+    defaults::STEPS
+}
+fn zero() -> [f64; 3] {
+    [0.0; 3]
+}
+
+/// A scene file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// A name for reports.
+    pub name: String,
+    /// Particle radius `r` (m): spacing `d = 2r`, kernel support `H = 4r`.
+    pub particle_radius: f64,
+    /// Rest density (kg/m^3).
+    #[serde(default = "rest_density")]
+    pub rest_density: f64,
+    /// Gravity (m/s^2).
+    #[serde(default = "gravity")]
+    pub gravity: [f64; 3],
+    /// The box container, sampled as boundary particles; absent: no walls.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub container: Option<BoxSpec>,
+    /// Fluid blocks, each filled with a cubic lattice.
+    pub fluid_blocks: Vec<FluidBlock>,
+    /// Time step control.
+    #[serde(default)]
+    pub time_step: TimeStepSpec,
+    /// Constraint stiffness `k`.
+    #[serde(default = "stiffness")]
+    pub stiffness: f64,
+    /// Global system formulation.
+    #[serde(default)]
+    pub formulation: FormulationSpec,
+    /// Local projection parameters.
+    #[serde(default)]
+    pub projection: ProjectionSpec,
+    /// Outer stop rule.
+    #[serde(default)]
+    pub stop: StopSpec,
+    /// XSPH viscosity coefficient.
+    #[serde(default = "viscosity")]
+    pub viscosity: f64,
+    /// Steps between Morton reorderings of the fluid (0: never).
+    #[serde(default = "reorder_interval")]
+    pub reorder_interval: usize,
+    /// Number of steps `pfbench run` does unless `--steps` says otherwise.
+    #[serde(default = "steps")]
+    pub steps: usize,
+    /// The solver spec `pfbench run` uses unless `--solver` says otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<String>,
+}
+
+/// An axis-aligned box (m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+}
+
+/// A block of fluid: lattice points from `min + 2r` with spacing `2r`, `round(L / 2r) - 1`
+/// per edge of length `L` (DESIGN 4).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+    /// Initial velocity (m/s).
+    #[serde(default = "zero")]
+    pub velocity: [f64; 3],
+}
+
+/// `{ "fixed": h }` or `{ "cfl": c, "min": h_min, "max": h_max }` (absent `cfl` keys default).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeStepSpec {
+    /// A fixed time step (s); excludes the CFL keys.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<f64>,
+    /// CFL number.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cfl: Option<f64>,
+    /// Smallest CFL step (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Largest CFL step (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+}
+
+impl TimeStepSpec {
+    /// This spec with the CFL defaults filled in (a fixed step stays as it is).
+    pub fn resolved(&self) -> Self {
+        if self.fixed.is_some() {
+            return *self;
+        }
+        Self {
+            fixed: None,
+            cfl: Some(self.cfl.unwrap_or(defaults::CFL)),
+            min: Some(self.min.unwrap_or(defaults::H_MIN)),
+            max: Some(self.max.unwrap_or(defaults::H_MAX)),
+        }
+    }
+}
+
+/// The global system's formulation (DESIGN 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FormulationSpec {
+    /// `A_i = B_i = I`: diagonal global matrix (the paper).
+    #[default]
+    Selection,
+}
+
+/// The local projection's step scale (DESIGN 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RelaxationSpec {
+    /// `s_j = 1`.
+    None,
+    /// `s_j = n_j` (SPlisHSPlasH).
+    #[default]
+    NeighborCount,
+}
+
+fn projection_tolerance() -> f64 {
+    defaults::PROJECTION_TOLERANCE
+}
+fn projection_max_iterations() -> usize {
+    defaults::PROJECTION_MAX_ITERATIONS
+}
+fn projection_epsilon() -> f64 {
+    defaults::PROJECTION_EPSILON
+}
+
+/// Local projection parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProjectionSpec {
+    /// `none` (`s_j = 1`) or `neighbor_count` (`s_j = n_j`).
+    #[serde(default)]
+    pub relaxation: RelaxationSpec,
+    /// Stop projecting a constraint when `C <= tolerance`.
+    #[serde(default = "projection_tolerance")]
+    pub tolerance: f64,
+    /// At most this many updates per constraint and local step.
+    #[serde(default = "projection_max_iterations")]
+    pub max_iterations: usize,
+    /// Regulariser of lambda's denominator (1/m^2).
+    #[serde(default = "projection_epsilon")]
+    pub epsilon: f64,
+}
+
+impl Default for ProjectionSpec {
+    fn default() -> Self {
+        Self {
+            relaxation: RelaxationSpec::default(),
+            tolerance: defaults::PROJECTION_TOLERANCE,
+            max_iterations: defaults::PROJECTION_MAX_ITERATIONS,
+            epsilon: defaults::PROJECTION_EPSILON,
+        }
+    }
+}
+
+fn tau() -> f64 {
+    defaults::TAU
+}
+fn max_outer_iterations() -> usize {
+    defaults::MAX_OUTER_ITERATIONS
+}
+
+/// The outer stop rule.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StopSpec {
+    /// Stop when `max_j |X_j(k+1) - X_j(k)| < tau * d`.
+    #[serde(default = "tau")]
+    pub tau: f64,
+    /// `K_max`.
+    #[serde(default = "max_outer_iterations")]
+    pub max_iterations: usize,
+}
+
+impl Default for StopSpec {
+    fn default() -> Self {
+        Self {
+            tau: defaults::TAU,
+            max_iterations: defaults::MAX_OUTER_ITERATIONS,
+        }
+    }
+}
+
+impl Scene {
+    /// The scene with every default written out (what reports record).
+    pub fn resolved(&self) -> Self {
+        Self {
+            time_step: self.time_step.resolved(),
+            ..self.clone()
+        }
+    }
+}

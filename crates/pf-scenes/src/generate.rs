@@ -1,0 +1,105 @@
+//! Particle generation (DESIGN 4): fluid blocks on a cubic lattice of spacing `2r` starting at
+//! `min + 2r`, and the box container's walls sampled regularly at about `r` spacing.
+
+use nalgebra::Vector3;
+
+use crate::format::{BoxSpec, FluidBlock};
+
+type Vec3 = Vector3<f64>;
+
+/// Lattice points per axis of a block: `round(L / 2r) - 1` (0 when the edge is too short).
+pub fn lattice_counts(block: &FluidBlock, r: f64) -> [usize; 3] {
+    [0, 1, 2].map(|a| {
+        let cells = ((block.max[a] - block.min[a]) / (2.0 * r)).round();
+        if cells.is_finite() && cells >= 2.0 {
+            cells as usize - 1
+        } else {
+            0
+        }
+    })
+}
+
+/// The lattice points of a block, x fastest.
+pub fn fill_block(block: &FluidBlock, r: f64) -> Vec<Vec3> {
+    let [nx, ny, nz] = lattice_counts(block, r);
+    let d = 2.0 * r;
+    let min = Vec3::from(block.min);
+    let mut points = Vec::with_capacity(nx * ny * nz);
+    for k in 1..=nz {
+        for j in 1..=ny {
+            for i in 1..=nx {
+                points.push(min + Vec3::new(i as f64, j as f64, k as f64) * d);
+            }
+        }
+    }
+    points
+}
+
+/// Boundary particles on the six walls of a box: a regular grid on its surface whose spacing
+/// along each axis is the box edge divided into `round(L / r)` equal parts.
+pub fn sample_box_walls(container: &BoxSpec, r: f64) -> Vec<Vec3> {
+    let min = Vec3::from(container.min);
+    let size = Vec3::from(container.max) - min;
+    let n = [0, 1, 2].map(|a| ((size[a] / r).round() as usize).max(1));
+    let step = Vec3::new(
+        size.x / n[0] as f64,
+        size.y / n[1] as f64,
+        size.z / n[2] as f64,
+    );
+    let mut points = Vec::new();
+    for k in 0..=n[2] {
+        for j in 0..=n[1] {
+            let on_side = k == 0 || k == n[2] || j == 0 || j == n[1];
+            // Inside rows need only their two end points, on the x walls.
+            let xs: Vec<usize> = if on_side {
+                (0..=n[0]).collect()
+            } else {
+                vec![0, n[0]]
+            };
+            for i in xs {
+                points.push(min + step.component_mul(&Vec3::new(i as f64, j as f64, k as f64)));
+            }
+        }
+    }
+    points
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wall_sampling_covers_the_surface_once() {
+        let b = BoxSpec {
+            min: [0.0; 3],
+            max: [1.0, 0.5, 0.25],
+        };
+        let pts = sample_box_walls(&b, 0.05);
+        // (21 * 11 * 6) lattice points minus the (19 * 9 * 4) interior ones.
+        assert_eq!(pts.len(), 21 * 11 * 6 - 19 * 9 * 4);
+        let mut keys: Vec<[i64; 3]> = pts
+            .iter()
+            .map(|p| [0, 1, 2].map(|a| (p[a] * 1e6).round() as i64))
+            .collect();
+        keys.sort();
+        keys.dedup();
+        assert_eq!(keys.len(), pts.len(), "duplicate wall samples");
+        for p in &pts {
+            let on_wall = (0..3).any(|a| p[a].abs() < 1e-12 || (p[a] - b.max[a]).abs() < 1e-12);
+            assert!(on_wall, "{p:?} is not on a wall");
+        }
+    }
+
+    #[test]
+    fn block_lattice_follows_design() {
+        let block = FluidBlock {
+            min: [-2.0, 0.0, -0.65],
+            max: [-0.45, 2.05, 0.65],
+            velocity: [0.0; 3],
+        };
+        assert_eq!(lattice_counts(&block, 0.025), [30, 40, 25]);
+        let pts = fill_block(&block, 0.025);
+        assert_eq!(pts.len(), 30_000);
+        assert!((pts[0] - Vec3::new(-1.95, 0.05, -0.6)).norm() < 1e-12);
+    }
+}

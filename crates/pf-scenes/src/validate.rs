@@ -1,0 +1,164 @@
+//! Validation of a parsed scene: every check names the field path it concerns.
+
+use crate::format::{BoxSpec, Scene};
+use crate::generate::lattice_counts;
+
+/// A validation failure: the field path and what is wrong with it.
+pub type Invalid = (String, String);
+
+fn fail<T>(field: impl Into<String>, message: impl Into<String>) -> Result<T, Invalid> {
+    Err((field.into(), message.into()))
+}
+
+fn positive(field: &str, v: f64) -> Result<(), Invalid> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        fail(field, format!("must be a positive finite number, got {v}"))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), Invalid> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        fail(field, format!("must be a finite number >= 0, got {v}"))
+    }
+}
+
+fn finite3(field: &str, v: &[f64; 3]) -> Result<(), Invalid> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        fail(field, format!("must hold finite numbers, got {v:?}"))
+    }
+}
+
+fn valid_box(field: &str, b: &BoxSpec) -> Result<(), Invalid> {
+    finite3(&format!("{field}.min"), &b.min)?;
+    finite3(&format!("{field}.max"), &b.max)?;
+    if (0..3).any(|a| b.max[a] <= b.min[a]) {
+        return fail(
+            format!("{field}.max"),
+            format!(
+                "must exceed min on every axis (min {:?}, max {:?})",
+                b.min, b.max
+            ),
+        );
+    }
+    Ok(())
+}
+
+/// Checks every value of `scene`; the first failure is returned.
+pub fn validate(scene: &Scene) -> Result<(), Invalid> {
+    positive("particle_radius", scene.particle_radius)?;
+    positive("rest_density", scene.rest_density)?;
+    finite3("gravity", &scene.gravity)?;
+    positive("stiffness", scene.stiffness)?;
+    non_negative("viscosity", scene.viscosity)?;
+    if scene.viscosity > 1.0 {
+        return fail(
+            "viscosity",
+            format!(
+                "XSPH coefficient must lie in [0, 1], got {}",
+                scene.viscosity
+            ),
+        );
+    }
+    if scene.steps == 0 {
+        return fail("steps", "must be at least 1");
+    }
+    validate_time_step(scene)?;
+    positive("stop.tau", scene.stop.tau)?;
+    if scene.stop.max_iterations == 0 {
+        return fail("stop.max_iterations", "must be at least 1");
+    }
+    non_negative("projection.tolerance", scene.projection.tolerance)?;
+    non_negative("projection.epsilon", scene.projection.epsilon)?;
+    if scene.projection.max_iterations == 0 {
+        return fail("projection.max_iterations", "must be at least 1");
+    }
+    if let Some(c) = &scene.container {
+        valid_box("container", c)?;
+    }
+    validate_blocks(scene)
+}
+
+fn validate_time_step(scene: &Scene) -> Result<(), Invalid> {
+    let t = &scene.time_step;
+    if let Some(h) = t.fixed {
+        if t.cfl.is_some() || t.min.is_some() || t.max.is_some() {
+            return fail(
+                "time_step",
+                "give either 'fixed' or the CFL keys 'cfl', 'min', 'max', not both",
+            );
+        }
+        return positive("time_step.fixed", h);
+    }
+    let r = t.resolved();
+    let (cfl, min, max) = (
+        r.cfl.unwrap_or(0.0),
+        r.min.unwrap_or(0.0),
+        r.max.unwrap_or(0.0),
+    );
+    positive("time_step.cfl", cfl)?;
+    positive("time_step.min", min)?;
+    positive("time_step.max", max)?;
+    if min > max {
+        return fail(
+            "time_step.min",
+            format!("must not exceed time_step.max ({min} > {max})"),
+        );
+    }
+    Ok(())
+}
+
+fn validate_blocks(scene: &Scene) -> Result<(), Invalid> {
+    if scene.fluid_blocks.is_empty() {
+        return fail(
+            "fluid_blocks",
+            "the scene has no fluid: give at least one block",
+        );
+    }
+    const SLACK: f64 = 1e-9;
+    for (k, block) in scene.fluid_blocks.iter().enumerate() {
+        let field = format!("fluid_blocks[{k}]");
+        let as_box = BoxSpec {
+            min: block.min,
+            max: block.max,
+        };
+        valid_box(&field, &as_box)?;
+        finite3(&format!("{field}.velocity"), &block.velocity)?;
+        let counts = lattice_counts(block, scene.particle_radius);
+        if counts.contains(&0) {
+            return fail(
+                field,
+                format!(
+                    "holds no lattice point: every edge must be at least 4r = {} long (lattice {counts:?})",
+                    4.0 * scene.particle_radius
+                ),
+            );
+        }
+        if let Some(c) = &scene.container {
+            for a in 0..3 {
+                if block.min[a] < c.min[a] - SLACK || block.max[a] > c.max[a] + SLACK {
+                    return fail(
+                        field,
+                        format!(
+                            "lies outside the container (block {:?}..{:?}, container {:?}..{:?})",
+                            block.min, block.max, c.min, c.max
+                        ),
+                    );
+                }
+            }
+        }
+        for (l, other) in scene.fluid_blocks[..k].iter().enumerate() {
+            let overlap = (0..3)
+                .all(|a| block.min[a].max(other.min[a]) < block.max[a].min(other.max[a]) - SLACK);
+            if overlap {
+                return fail(field, format!("overlaps fluid_blocks[{l}]"));
+            }
+        }
+    }
+    Ok(())
+}
