@@ -26,11 +26,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub solver: Option<String>,
     /// Number of time steps; default: the scene's `steps`.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    pub steps: Option<u64>,
+    #[arg(long, value_parser = at_least_one)]
+    pub steps: Option<usize>,
     /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    pub threads: Option<u64>,
+    #[arg(long, value_parser = at_least_one)]
+    pub threads: Option<usize>,
     /// Steps left out of the timing figures (they stay in steps.csv).
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
@@ -43,6 +43,15 @@ pub struct RunArgs {
     /// No progress bar and no summary on the terminal.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// Parses a count that must be at least 1.
+pub fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("'{text}' is not a whole number")),
+    }
 }
 
 /// How a run ended.
@@ -125,11 +134,8 @@ fn load_scene(path: Option<&Path>) -> Result<(Scene, Option<String>)> {
 }
 
 /// A thread pool of `threads` workers (default: every logical CPU).
-pub fn thread_pool(threads: Option<u64>) -> Result<rayon::ThreadPool> {
-    let n = threads.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |t| t as usize,
-    );
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
@@ -159,7 +165,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         .or_else(|| scene.solver.clone())
         .unwrap_or_else(|| DEFAULT_SOLVER.to_string());
     let (solver_info, mut solver) = SolverInfo::build(&spec)?;
-    let steps = args.steps.map_or(scene.steps, |s| s as usize);
+    let steps = args.steps.unwrap_or(scene.steps);
     let pool = thread_pool(args.threads)?;
     let out = args
         .out

@@ -39,9 +39,9 @@ impl GridGeometry {
     #[inline]
     pub fn cell_coords(&self, p: &Vec3) -> [usize; 3] {
         [0, 1, 2].map(|a| {
-            let c = ((p[a] - self.origin[a]) * self.inv_cell).floor();
-            // `as` saturates (NaN -> 0), then clamp to the last cell.
-            (c.max(0.0) as usize).min(self.dims[a] - 1)
+            // max() maps NaN and negatives to 0; truncating a non-negative value is floor.
+            let c = ((p[a] - self.origin[a]) * self.inv_cell).max(0.0);
+            (c as usize).min(self.dims[a] - 1)
         })
     }
 

@@ -108,31 +108,25 @@ impl Neighbours {
         1 + self.fluid.count(j)
     }
 
-    fn compute_mirror(&mut self) {
+    /// Fills `mirror` by one ordered pass over the rows: the lists are symmetric and sorted,
+    /// so when row i is visited, i's place in row j is the number of earlier rows that held j.
+    fn compute_mirror(&mut self, cursor: &mut Vec<u32>) {
         let fluid = &self.fluid;
-        let mut mirror = std::mem::take(&mut self.mirror);
-        mirror.clear();
-        mirror.resize(fluid.edges(), 0);
-        mirror
-            .par_chunks_mut(CHUNK * 32)
-            .enumerate()
-            .for_each(|(c, out)| {
-                let first = c * CHUNK * 32;
-                // Row of the first edge of this chunk, then walk rows alongside edges.
-                let mut i = fluid.offsets.partition_point(|&o| o as usize <= first) - 1;
-                for (k, m) in out.iter_mut().enumerate() {
-                    let e = first + k;
-                    while fluid.offsets[i + 1] as usize <= e {
-                        i += 1;
-                    }
-                    let j = fluid.indices[e] as usize;
-                    let back = fluid.row(j).binary_search(&(i as u32));
-                    // Symmetry of the lists is guaranteed by the symmetric distance test.
-                    debug_assert!(back.is_ok(), "asymmetric neighbour lists");
-                    *m = fluid.offsets[j] + back.unwrap_or(0) as u32;
-                }
-            });
-        self.mirror = mirror;
+        cursor.clear();
+        cursor.resize(fluid.rows(), 0);
+        self.mirror.clear();
+        self.mirror.extend(fluid.indices.iter().map(|&j| {
+            let j = j as usize;
+            let back = fluid.offsets[j] + cursor[j];
+            cursor[j] += 1;
+            back
+        }));
+        debug_assert!(
+            (0..fluid.rows()).all(|i| fluid
+                .range(i)
+                .all(|e| fluid.indices[self.mirror[e] as usize] as usize == i)),
+            "asymmetric neighbour lists"
+        );
     }
 }
 
@@ -144,6 +138,7 @@ pub struct NeighbourSearch {
     radius: f64,
     fluid_cells: CellIndex,
     boundary_cells: CellIndex,
+    cursor: Vec<u32>,
 }
 
 impl NeighbourSearch {
@@ -157,6 +152,7 @@ impl NeighbourSearch {
             radius,
             fluid_cells: CellIndex::default(),
             boundary_cells,
+            cursor: Vec::new(),
         }
     }
 
@@ -191,7 +187,7 @@ impl NeighbourSearch {
                 }
             });
         });
-        out.compute_mirror();
+        out.compute_mirror(&mut self.cursor);
     }
 }
 

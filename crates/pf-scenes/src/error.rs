@@ -5,12 +5,12 @@
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     /// The file could not be read.
-    #[error("{origin}: cannot read the scene file: {source}")]
+    #[error("{origin}: cannot read the scene file: {io}")]
     Read {
         /// The file.
         origin: String,
         /// The I/O error.
-        source: std::io::Error,
+        io: std::io::Error,
     },
     /// Malformed JSON, an unknown key or a value of the wrong type.
     #[error("{origin}:{line}:{column}: {location}{message}")]
@@ -41,7 +41,7 @@ pub enum SceneError {
 impl SceneError {
     /// Wraps a serde error found at the field `path` (empty or `.` for none).
     pub(crate) fn from_json(origin: &str, path: &str, inner: serde_json::Error) -> Self {
-        let location = if path.is_empty() || path == "." {
+        let location = if path.is_empty() || path == "." || path == "?" {
             String::new()
         } else {
             format!("field '{path}': ")

@@ -33,9 +33,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Scene, SceneError> {
 /// Reads, parses and validates a scene file.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+    let text = std::fs::read_to_string(path).map_err(|io| SceneError::Read {
         origin: origin.clone(),
-        source,
+        io,
     })?;
     parse(&text, &origin)
 }

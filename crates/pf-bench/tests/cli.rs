@@ -1,0 +1,139 @@
+//! The `pfbench` command as a user runs it: outputs, their agreement, and input errors.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn pfbench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pfbench"))
+        .args(args)
+        .output()
+        .expect("pfbench runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn scene(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../bench-scenes")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn run_writes_steps_csv_and_summary_that_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = pfbench(&[
+        "run",
+        "--steps",
+        "4",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let mut csv = csv::Reader::from_path(out.join("steps.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    assert!(
+        header.contains(&"total_ms".to_string())
+            && header.contains(&"density_error_mean".to_string())
+    );
+    let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["fluid_particles"], 5000);
+    assert_eq!(summary["metadata"]["threads"], 2);
+    assert_eq!(summary["solver"]["backend"], "diagonal");
+    assert_eq!(summary["scene"]["time_step"]["fixed"], 0.002);
+    let figures = &summary["figures"];
+    assert_eq!(figures["steps"], 4);
+    let outer: f64 = rows
+        .iter()
+        .map(|r| r[col("outer_iterations")].parse::<f64>().unwrap())
+        .sum::<f64>()
+        / 4.0;
+    assert!((figures["outer_iterations_per_step"].as_f64().unwrap() - outer).abs() < 1e-12);
+    let last_time: f64 = rows[3][col("time_s")].parse().unwrap();
+    assert!((figures["simulated_time_s"].as_f64().unwrap() - last_time).abs() < 1e-9);
+}
+
+#[test]
+fn run_refuses_to_overwrite_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    std::fs::write(dir.path().join("keep.txt"), "mine").unwrap();
+    let o = pfbench(&["run", "--steps", "1", "--out", out, "--quiet"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    let o = pfbench(&["run", "--steps", "1", "--out", out, "--quiet", "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn bad_input_gives_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(
+        &bad,
+        "{\n  \"name\": \"x\",\n  \"particle_radius\": -1,\n  \"fluid_blocks\": []\n}",
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    let out = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["run", bad.to_str().unwrap(), "--out", out],
+            "field 'particle_radius'",
+        ),
+        (
+            vec!["run", "/no/such/scene.json", "--out", out],
+            "/no/such/scene.json: cannot read",
+        ),
+        (
+            vec!["run", "--solver", "nope", "--out", out],
+            "valid solvers: diagonal",
+        ),
+        (vec!["run", "--steps", "0"], "must be at least 1"),
+    ];
+    for (args, expected) in cases {
+        let o = pfbench(&args);
+        assert!(!o.status.success(), "{args:?} should fail");
+        let e = stderr(&o);
+        assert!(e.contains(expected), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{e}");
+    }
+}
+
+#[test]
+fn solvers_lists_the_registry() {
+    let o = pfbench(&["solvers"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("diagonal"));
+}
+
+#[test]
+fn hydrostatic_scene_runs_from_its_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("h");
+    let o = pfbench(&[
+        "run",
+        &scene("hydrostatic_column.json"),
+        "--steps",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("summary.json").exists());
+}

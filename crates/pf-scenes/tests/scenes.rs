@@ -1,0 +1,216 @@
+//! The scene files of bench-scenes/, scene errors, and whole-scene physics: the hydrostatic
+//! column settles, and dam_break_small is bitwise identical on 1 and 2 threads.
+
+use std::path::{Path, PathBuf};
+
+use pf_core::{DiagonalSolve, Solver, StepRecord, Vec3};
+use pf_scenes::{SceneError, World, load, parse};
+
+fn bench_scenes() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenes")
+}
+
+fn scene_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files.extend(scene_files(&path));
+        } else if path.extension().is_some_and(|e| e == "json") {
+            files.push(path);
+        }
+    }
+    files
+}
+
+fn diagonal() -> Solver {
+    Solver::plain("diagonal", Box::new(DiagonalSolve))
+}
+
+#[test]
+fn every_bench_scene_parses_and_builds() {
+    let files = scene_files(&bench_scenes());
+    assert!(files.len() >= 3);
+    for f in files {
+        let scene = load(&f).unwrap_or_else(|e| panic!("{e}"));
+        let world = World::build(&scene);
+        assert!(!world.fluid.is_empty(), "{}", f.display());
+    }
+}
+
+#[test]
+fn dam_break_30k_matches_splishsplash_counts() {
+    let world = World::build(&load(&bench_scenes().join("dam_break_30k.json")).unwrap());
+    assert_eq!(world.fluid.len(), 30_000);
+    let small = World::build(&load(&bench_scenes().join("dam_break_small.json")).unwrap());
+    assert_eq!(small.fluid.len(), 5_000);
+}
+
+const VALID: &str = r#"{
+  "name": "t",
+  "particle_radius": 0.025,
+  "container": { "min": [0, 0, 0], "max": [1, 1, 1] },
+  "fluid_blocks": [ { "min": [0, 0, 0], "max": [0.5, 0.5, 0.5] } ]
+}"#;
+
+fn error_of(text: &str) -> SceneError {
+    parse(text, "test.json").expect_err("should be refused")
+}
+
+#[test]
+fn valid_scene_gets_documented_defaults() {
+    let scene = parse(VALID, "test.json").unwrap();
+    assert_eq!(scene.rest_density, 1000.0);
+    assert_eq!(scene.stop.tau, 1e-3);
+    let resolved = scene.resolved();
+    assert_eq!(resolved.time_step.cfl, Some(0.5));
+}
+
+#[test]
+fn malformed_json_reports_line_and_column() {
+    let text = VALID.replace("\"t\",", "\"t\"");
+    match error_of(&text) {
+        SceneError::Json {
+            line,
+            column,
+            origin,
+            ..
+        } => {
+            assert_eq!((line, origin.as_str()), (3, "test.json"));
+            assert!(column > 0);
+        }
+        e => panic!("wrong error: {e}"),
+    }
+}
+
+#[test]
+fn unknown_key_is_refused_with_its_place() {
+    let text = VALID.replace("\"name\": \"t\",", "\"name\": \"t\", \"stifness\": 5,");
+    let e = error_of(&text);
+    let msg = e.to_string();
+    assert!(
+        msg.contains("stifness") && msg.contains("test.json:2:"),
+        "{msg}"
+    );
+    let nested = VALID.replace("\"max\": [1, 1, 1]", "\"max\": [1, 1, 1], \"colour\": 1");
+    let msg = error_of(&nested).to_string();
+    assert!(msg.contains("colour") && msg.contains("container"), "{msg}");
+}
+
+#[test]
+fn wrong_type_names_the_field() {
+    let text = VALID.replace(
+        "\"particle_radius\": 0.025",
+        "\"particle_radius\": \"small\"",
+    );
+    assert_eq!(error_of(&text).field(), Some("particle_radius"));
+}
+
+#[test]
+fn bad_values_name_their_field() {
+    let cases = [
+        (
+            "\"particle_radius\": 0.025",
+            "\"particle_radius\": -0.025",
+            "particle_radius",
+        ),
+        (
+            "\"particle_radius\": 0.025",
+            "\"particle_radius\": 0",
+            "particle_radius",
+        ),
+        (
+            "\"max\": [0.5, 0.5, 0.5]",
+            "\"max\": [1.5, 0.5, 0.5]",
+            "fluid_blocks[0]",
+        ),
+        ("\"max\": [1, 1, 1]", "\"max\": [1, 0, 1]", "container.max"),
+        (
+            "\"max\": [0.5, 0.5, 0.5]",
+            "\"max\": [0.05, 0.5, 0.5]",
+            "fluid_blocks[0]",
+        ),
+    ];
+    for (from, to, field) in cases {
+        let e = error_of(&VALID.replace(from, to));
+        assert_eq!(e.field(), Some(field), "{e}");
+        assert!(e.to_string().starts_with("test.json: field"), "{e}");
+    }
+    let empty = VALID.replace(r#"{ "min": [0, 0, 0], "max": [0.5, 0.5, 0.5] }"#, "");
+    assert_eq!(error_of(&empty).field(), Some("fluid_blocks"));
+    let both = VALID.replace(
+        "\"name\": \"t\",",
+        "\"name\": \"t\", \"time_step\": {\"fixed\": 0.002, \"cfl\": 0.4},",
+    );
+    assert_eq!(error_of(&both).field(), Some("time_step"));
+}
+
+#[test]
+fn missing_file_is_a_clear_error() {
+    let e = load(Path::new("/nonexistent/scene.json")).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("/nonexistent/scene.json: cannot read"),
+        "{e}"
+    );
+}
+
+fn mean_speed(v: &[Vec3]) -> f64 {
+    v.iter().map(|v| v.norm()).sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn hydrostatic_column_settles() {
+    let scene = load(&bench_scenes().join("hydrostatic_column.json")).unwrap();
+    let height = scene.fluid_blocks[0].max[1] - scene.fluid_blocks[0].min[1];
+    let mut sim = World::build(&scene).into_stepper();
+    let mut solver = diagonal();
+    let mut speed_at_half = None;
+    let mut last: Option<StepRecord> = None;
+    while sim.time() < 2.0 - 1e-9 {
+        let r = sim.step(&mut solver).unwrap();
+        assert_eq!(r.escaped, 0, "a particle left the box in step {}", r.step);
+        if speed_at_half.is_none() && sim.time() >= 0.5 - 1e-9 {
+            speed_at_half = Some(mean_speed(&sim.fluid().v));
+        }
+        last = Some(r);
+    }
+    let last = last.unwrap();
+    let (early, late) = (speed_at_half.unwrap(), mean_speed(&sim.fluid().v));
+    assert!(last.density_error_mean < 0.01, "{last:?}");
+    assert!(
+        late <= 0.5 * early,
+        "mean speed {late} at 2 s, {early} at 0.5 s"
+    );
+    assert!(
+        late < 0.05 * (2.0 * 9.81 * height).sqrt(),
+        "mean speed {late} at 2 s"
+    );
+}
+
+#[test]
+fn dam_break_small_is_bitwise_identical_on_one_and_two_threads() {
+    let scene = load(&bench_scenes().join("dam_break_small.json")).unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut sim = World::build(&scene).into_stepper();
+            let mut solver = diagonal();
+            let iterations: Vec<usize> = (0..20)
+                .map(|_| sim.step(&mut solver).unwrap().outer_iterations)
+                .collect();
+            let bits: Vec<u64> = sim
+                .fluid()
+                .positions_by_id()
+                .iter()
+                .chain(sim.fluid().velocities_by_id().iter())
+                .flat_map(|p| p.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
+                .collect();
+            (bits, iterations)
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
