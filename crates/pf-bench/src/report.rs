@@ -17,15 +17,18 @@ pub const STEP_COLUMNS: &[&str] = &[
     "neighbour_ms",
     "local_ms",
     "global_ms",
+    "prepare_ms",
     "other_ms",
     "outer_iterations",
     "inner_iterations",
+    "restarts",
     "stop_residual_d",
     "status",
     "density_error_mean",
     "density_error_max",
     "max_speed_m_s",
     "escaped",
+    "factor_entries",
 ];
 
 /// The name of a step status in reports.
@@ -68,15 +71,18 @@ impl StepsCsv {
             format!("{:.4}", r.neighbour_ms),
             format!("{:.4}", r.local_ms),
             format!("{:.4}", r.global_ms),
+            format!("{:.4}", r.prepare_ms),
             format!("{:.4}", r.other_ms),
             r.outer_iterations.to_string(),
             r.inner_iterations.to_string(),
+            r.restarts.to_string(),
             format!("{:e}", r.stop_residual),
             status_name(r.status).to_string(),
             format!("{:e}", r.density_error_mean),
             format!("{:e}", r.density_error_max),
             format!("{:e}", r.max_speed),
             r.escaped.to_string(),
+            r.factor_entries.to_string(),
         ];
         self.writer
             .write_record(&row)

@@ -23,6 +23,6 @@ pub use constraint::{LocalProjection, Relaxation};
 pub use kernel::CubicSpline;
 pub use metrics::{StepRecord, StepStatus};
 pub use particles::{Aabb, Boundary, Fluid};
-pub use solver::{Accelerator, GlobalSolver, InnerStats, SolveError, Solver};
+pub use solver::{Accelerator, GlobalSolver, InnerStats, PrepareStats, SolveError, Solver};
 pub use step::{Scheme, StepError, Stepper, StopRule, TimeStepControl};
 pub use system::{DiagonalSolve, Formulation, GlobalSystem};

@@ -29,6 +29,10 @@ pub struct StepRecord {
     pub local_ms: f64,
     /// Wall time of all global steps, including the backend's per-step preparation (ms).
     pub global_ms: f64,
+    /// The backend's once-per-step preparation (assembly, factorisation), part of `global_ms`.
+    pub prepare_ms: f64,
+    /// Stored entries of the backend's factorisation this step (0 for none).
+    pub factor_entries: usize,
     /// Wall time of everything else: inertial target, acceleration, stop test, velocity
     /// update, density error, reordering (ms).
     pub other_ms: f64,
@@ -36,6 +40,8 @@ pub struct StepRecord {
     pub outer_iterations: usize,
     /// Inner iterations of the global solver, summed over the outer iterations.
     pub inner_iterations: usize,
+    /// Accelerator restarts (omega back to 1 after a growing displacement).
+    pub restarts: usize,
     /// The last outer iteration's `max_j |X_j(k+1) - X_j(k)| / d` (compare with tau).
     pub stop_residual: f64,
     /// How the step ended.

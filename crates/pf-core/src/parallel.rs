@@ -8,8 +8,11 @@ use rayon::prelude::*;
 pub const ROW_CHUNK: usize = 256;
 
 /// `sum_{i < n} f(i)`, summed per chunk of `ROW_CHUNK` and then over chunks in order.
-pub fn deterministic_sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
-    let partial: Vec<f64> = (0..n.div_ceil(ROW_CHUNK))
+pub fn deterministic_sum<T>(n: usize, f: impl Fn(usize) -> T + Sync) -> T
+where
+    T: Send + std::iter::Sum<T> + for<'a> std::iter::Sum<&'a T>,
+{
+    let partial: Vec<T> = (0..n.div_ceil(ROW_CHUNK))
         .into_par_iter()
         .map(|c| (c * ROW_CHUNK..((c + 1) * ROW_CHUNK).min(n)).map(&f).sum())
         .collect();
@@ -107,8 +110,8 @@ mod tests {
     #[test]
     fn deterministic_sum_matches_sequential_order_of_chunks() {
         let f = |i: usize| 1.0 / (1.0 + i as f64);
-        let a = deterministic_sum(10_000, f);
-        let b = rayon::ThreadPoolBuilder::new()
+        let a: f64 = deterministic_sum(10_000, f);
+        let b: f64 = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
             .unwrap()

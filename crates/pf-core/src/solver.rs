@@ -10,8 +10,18 @@ use crate::system::GlobalSystem;
 pub struct InnerStats {
     /// Inner iterations (1 for a direct solve).
     pub iterations: usize,
-    /// Relative residual `|b - A x| / |b|` at return (0 for an exact solve).
+    /// Relative residual `|b - A x| / |b|` at return (0 for an exact solve; a Jacobi solve
+    /// that stops at its iteration cap reports the residual before its last sweep).
     pub residual: f64,
+}
+
+/// What a backend's once-per-step preparation reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PrepareStats {
+    /// Stored entries of a factorisation (0 for backends without one).
+    pub factor_entries: usize,
+    /// Whether the symbolic analysis of the previous step was reused.
+    pub symbolic_reused: bool,
 }
 
 /// Errors of a global solve.
@@ -29,7 +39,7 @@ pub enum SolveError {
 pub trait GlobalSolver: Send {
     /// Called once per time step with that step's system, before its first solve (a direct
     /// solver factorises here).
-    fn prepare(&mut self, system: &GlobalSystem) -> Result<(), SolveError>;
+    fn prepare(&mut self, system: &GlobalSystem) -> Result<PrepareStats, SolveError>;
 
     /// Solves `A x = b`; `x` holds the warm start (the current iterate) on entry.
     fn solve(
@@ -46,8 +56,15 @@ pub trait Accelerator: Send {
     fn begin_step(&mut self);
 
     /// On entry `next` holds the global solve's `X~(k+1)`; on return the accelerated `X(k+1)`.
-    /// `current` is `X(k)` and `previous` is `X(k-1)` (equal to `X(0)` when k = 0).
-    fn accelerate(&mut self, k: usize, next: &mut [Vec3], current: &[Vec3], previous: &[Vec3]);
+    /// `current` is `X(k)` and `previous` is `X(k-1)` (equal to `X(0)` when k = 0). Returns
+    /// whether the accelerator restarted (dropped its momentum) in this iteration.
+    fn accelerate(
+        &mut self,
+        k: usize,
+        next: &mut [Vec3],
+        current: &[Vec3],
+        previous: &[Vec3],
+    ) -> bool;
 }
 
 /// A solver: a backend plus an optional accelerator, with the spec it was built from.

@@ -7,6 +7,8 @@
 //! the global system is affine, so `A D = b(P) - A x` is the same gather with displacements in
 //! place of positions, and `v = D / h` then carries no cancellation error of `(x + D) - x`.
 
+use std::time::Instant;
+
 use rayon::prelude::*;
 
 use crate::constraint::{ConstraintSet, LocalProjection, Projections};
@@ -16,7 +18,7 @@ use crate::morton::morton_order;
 use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::parallel::{deterministic_sum, max_and_finite};
 use crate::solver::{SolveError, Solver};
-use crate::system::{Formulation, GlobalSystem};
+use crate::system::{Formulation, GlobalSystem, SystemBuffers};
 use crate::{Aabb, Boundary, CubicSpline, Fluid, Vec3};
 
 /// The common stop rule of the outer iterations (DESIGN 2).
@@ -109,7 +111,7 @@ struct Work {
     rhs: Vec<Vec3>,
     projections: Projections,
     density: Vec<f64>,
-    diagonal: Vec<f64>,
+    system: SystemBuffers,
 }
 
 /// A running simulation: the state, the fixed boundary and everything a step reuses.
@@ -220,7 +222,8 @@ impl Stepper {
             weight,
             mass,
             &self.neighbours,
-            std::mem::take(&mut self.work.diagonal),
+            &self.boundary.psi,
+            std::mem::take(&mut self.work.system),
         );
         let constraints = ConstraintSet {
             mass,
@@ -230,14 +233,16 @@ impl Stepper {
             boundary_x: &self.boundary.x,
             psi: &self.boundary.psi,
         };
-        global_t.time(|| solver.backend.prepare(&system))?;
+        let prepare_t = Instant::now();
+        let prepared = solver.backend.prepare(&system)?;
+        let prepare_ms = prepare_t.elapsed().as_secs_f64() * 1e3;
         if let Some(acc) = solver.accelerator.as_mut() {
             acc.begin_step();
         }
 
         let w = &mut self.work;
         let tolerance = self.scheme.stop.tau * self.scheme.spacing();
-        let (mut outer, mut inner, mut residual) = (0, 0, 0.0);
+        let (mut outer, mut inner, mut restarts, mut residual) = (0, 0, 0, 0.0);
         let mut status = StepStatus::MaxIterations;
         while outer < self.scheme.stop.max_iterations {
             local_t.time(|| {
@@ -253,8 +258,10 @@ impl Stepper {
             })?;
             inner += stats.iterations;
             let (displacement, finite) = other_t.time(|| {
-                if let Some(acc) = solver.accelerator.as_mut() {
-                    acc.accelerate(outer, &mut w.next, &w.current, &w.previous);
+                if let Some(acc) = solver.accelerator.as_mut()
+                    && acc.accelerate(outer, &mut w.next, &w.current, &w.previous)
+                {
+                    restarts += 1;
                 }
                 let (current, next) = (&w.current, &w.next);
                 let result = max_and_finite(n, |j| (next[j] - current[j]).norm());
@@ -274,7 +281,7 @@ impl Stepper {
                 break;
             }
         }
-        w.diagonal = system.into_buffer();
+        w.system = system.into_buffers();
 
         let (density_error_mean, density_error_max, max_speed, escaped) =
             other_t.time(|| self.finish(h));
@@ -286,10 +293,13 @@ impl Stepper {
             h,
             neighbour_ms: neighbour_t.ms(),
             local_ms: local_t.ms(),
-            global_ms: global_t.ms(),
+            global_ms: global_t.ms() + prepare_ms,
+            prepare_ms,
+            factor_entries: prepared.factor_entries,
             other_ms: other_t.ms(),
             outer_iterations: outer,
             inner_iterations: inner,
+            restarts,
             stop_residual: residual,
             status,
             density_error_mean,

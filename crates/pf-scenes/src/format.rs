@@ -170,6 +170,8 @@ pub enum FormulationSpec {
     /// `A_i = B_i = I`: diagonal global matrix (the paper).
     #[default]
     Selection,
+    /// `A_i = B_i = I - 11^T/|S_i|`: coupled SPD global matrix.
+    Centered,
 }
 
 /// The local projection's step scale (DESIGN 2).

@@ -69,6 +69,7 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
         stiffness: scene.stiffness,
         formulation: match scene.formulation {
             FormulationSpec::Selection => Formulation::Selection,
+            FormulationSpec::Centered => Formulation::Centered,
         },
         projection: LocalProjection {
             relaxation: match scene.projection.relaxation {

@@ -3,6 +3,12 @@
 //! ([`spec::BACKENDS`], [`spec::ACCELERATORS`]) declares every name, parameter and default;
 //! the CLI help and `pfbench solvers` print from it.
 
+pub mod cg;
+pub mod chebyshev;
+pub mod inner;
+pub mod jacobi;
+pub mod ldlt;
+pub mod ops;
 pub mod spec;
 
 pub use spec::{Resolved, SpecError, from_spec, resolve};

@@ -1,0 +1,132 @@
+//! The Chebyshev semi-iterative outer accelerator (Wang 2015; the paper's eq. 8, DESIGN 3):
+//! `X(k+1) = omega_{k+1} (gamma (X~(k+1) - X(k)) + X(k) - X(k-1)) + X(k-1)`, with omega = 1 for
+//! the first `S` iterations, then the schedule `omega_1 = 1`, `omega_2 = 2/(2 - rho^2)`
+//! (golub-varga) or `4/(4 - rho^2)` (wscg, the paper as printed), and
+//! `omega_{t+1} = 4/(4 - rho^2 omega_t)`. When the global step's displacement
+//! `max_j |X~_j(k+1) - X_j(k)|` grows from one iteration to the next, the schedule restarts
+//! at `omega_1 = 1`.
+
+use pf_core::parallel::max_and_finite;
+use pf_core::{Accelerator, Vec3};
+use rayon::prelude::*;
+
+/// The omega schedule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Schedule {
+    /// `omega_2 = 2/(2 - rho^2)`: the standard Chebyshev semi-iteration (Golub and Varga 1961).
+    GolubVarga,
+    /// `omega_2 = 4/(4 - rho^2)`: the recurrence as printed in the paper.
+    Wscg,
+}
+
+/// `omega_t` of a schedule given `omega_{t-1}` (`t` from 1).
+pub fn omega(schedule: Schedule, rho: f64, t: usize, previous: f64) -> f64 {
+    match (t, schedule) {
+        (0 | 1, _) => 1.0,
+        (2, Schedule::GolubVarga) => 2.0 / (2.0 - rho * rho),
+        _ => 4.0 / (4.0 - rho * rho * previous),
+    }
+}
+
+/// The first `count` omegas of a schedule, `omega_1..omega_count`.
+pub fn omega_sequence(schedule: Schedule, rho: f64, count: usize) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(count);
+    for t in 1..=count {
+        let previous = out.last().copied().unwrap_or(1.0);
+        out.push(omega(schedule, rho, t, previous));
+    }
+    out
+}
+
+/// Parameters of the accelerator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChebyshevParams {
+    /// The spectral-radius estimate, in (0, 1).
+    pub rho: f64,
+    /// Unaccelerated iterations at the start of each step.
+    pub delay: usize,
+    /// Under-relaxation of the global step's correction.
+    pub gamma: f64,
+    /// The omega schedule.
+    pub schedule: Schedule,
+    /// Whether a growing displacement restarts the schedule.
+    pub restart: bool,
+}
+
+/// The accelerator's state within a time step.
+#[derive(Clone, Debug)]
+pub struct Chebyshev {
+    params: ChebyshevParams,
+    /// Index in the schedule of the last accelerated iteration (0: none yet).
+    t: usize,
+    omega: f64,
+    last_displacement: f64,
+}
+
+impl Chebyshev {
+    /// An accelerator with these parameters.
+    pub fn new(params: ChebyshevParams) -> Self {
+        Self {
+            params,
+            t: 0,
+            omega: 1.0,
+            last_displacement: f64::INFINITY,
+        }
+    }
+}
+
+impl Accelerator for Chebyshev {
+    fn begin_step(&mut self) {
+        self.t = 0;
+        self.omega = 1.0;
+        self.last_displacement = f64::INFINITY;
+    }
+
+    fn accelerate(
+        &mut self,
+        k: usize,
+        next: &mut [Vec3],
+        current: &[Vec3],
+        previous: &[Vec3],
+    ) -> bool {
+        let p = self.params;
+        let (displacement, _) = max_and_finite(next.len(), |j| (next[j] - current[j]).norm());
+        let grew = displacement > self.last_displacement;
+        self.last_displacement = displacement;
+        let restarted = p.restart && grew && self.t > 1;
+        if restarted {
+            self.t = 0;
+        }
+        if k < p.delay {
+            self.omega = 1.0;
+        } else {
+            self.t += 1;
+            self.omega = omega(p.schedule, p.rho, self.t, self.omega);
+        }
+        let (omega, gamma) = (self.omega, p.gamma);
+        next.par_iter_mut()
+            .zip(current.par_iter().zip(previous.par_iter()))
+            .for_each(|(n, (c, q))| *n = (gamma * (*n - c) + c - q) * omega + q);
+        restarted
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn omega_sequences_match_design_reference_values() {
+        let gv = omega_sequence(Schedule::GolubVarga, 0.99, 200);
+        let wscg = omega_sequence(Schedule::Wscg, 0.99, 200);
+        assert_eq!((gv[0], wscg[0]), (1.0, 1.0));
+        assert!(
+            (gv[1] - 1.96098).abs() < 5e-6 && (gv[9] - 1.78452).abs() < 5e-6,
+            "{gv:?}"
+        );
+        assert!((wscg[1] - 1.32455).abs() < 5e-6 && (wscg[9] - 1.72627).abs() < 5e-6);
+        let limit = 2.0 / (1.0 + (1.0 - 0.99f64 * 0.99).sqrt());
+        assert!((limit - 1.75274).abs() < 5e-6);
+        assert!((gv[199] - limit).abs() < 1e-9 && (wscg[199] - limit).abs() < 1e-9);
+    }
+}

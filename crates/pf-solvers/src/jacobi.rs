@@ -1,0 +1,64 @@
+//! Jacobi sweeps `x += D^-1 (b - A x)` to the inner tolerance, or a fixed number (DESIGN 3).
+
+use pf_core::{GlobalSolver, GlobalSystem, InnerStats, PrepareStats, SolveError, Vec3};
+use rayon::prelude::*;
+
+use crate::inner::InnerStop;
+use crate::ops::{fit, norm};
+
+/// Jacobi iteration with its residual buffer.
+#[derive(Debug)]
+pub struct Jacobi {
+    stop: InnerStop,
+    r: Vec<Vec3>,
+}
+
+impl Jacobi {
+    /// Jacobi stopping by `stop`.
+    pub fn new(stop: InnerStop) -> Self {
+        Self {
+            stop,
+            r: Vec::new(),
+        }
+    }
+}
+
+impl GlobalSolver for Jacobi {
+    fn prepare(&mut self, system: &GlobalSystem) -> Result<PrepareStats, SolveError> {
+        fit(&mut self.r, system.dim());
+        Ok(PrepareStats::default())
+    }
+
+    fn solve(
+        &mut self,
+        system: &GlobalSystem,
+        b: &[Vec3],
+        x: &mut [Vec3],
+    ) -> Result<InnerStats, SolveError> {
+        let b_norm = norm(b);
+        let mut iterations = 0;
+        loop {
+            system.residual(b, x, &mut self.r);
+            let r_norm = norm(&self.r);
+            let relative = InnerStop::relative(r_norm, b_norm);
+            if self.stop.met(r_norm, b_norm) {
+                return Ok(InnerStats {
+                    iterations,
+                    residual: relative,
+                });
+            }
+            x.par_iter_mut()
+                .zip(self.r.par_iter().zip(system.diagonal().par_iter()))
+                .for_each(|(x, (r, d))| *x += r / *d);
+            iterations += 1;
+            if iterations >= self.stop.max_iterations {
+                // The cap is reached: report the residual before this sweep rather than pay
+                // one more product (this keeps `jacobi-1` at one product per solve).
+                return Ok(InnerStats {
+                    iterations,
+                    residual: relative,
+                });
+            }
+        }
+    }
+}

@@ -1,0 +1,178 @@
+//! Sparse LDL^T with faer's low-level `sparse::linalg::cholesky` API (DESIGN 3): the upper
+//! triangle is assembled once per time step, analysed symbolically with AMD (the analysis is
+//! kept when the pattern repeats), factorised numerically once per step in the current rayon
+//! pool, then each outer iteration does one in-place solve with the three right-hand sides.
+//! A factor predicted to exceed the memory budget is refused before any numeric work.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, Par, Side};
+use pf_core::system::UpperCsc;
+use pf_core::{GlobalSolver, GlobalSystem, InnerStats, PrepareStats, SolveError, Vec3};
+
+/// The LDL^T backend and what it keeps between solves.
+pub struct Ldlt {
+    budget_bytes: usize,
+    matrix: UpperCsc,
+    symbolic: Option<SymbolicCholesky<usize>>,
+    factor: Vec<f64>,
+    rhs: Mat<f64>,
+    memory: Option<(StackReq, MemBuffer)>,
+}
+
+impl std::fmt::Debug for Ldlt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Ldlt")
+            .field("budget_bytes", &self.budget_bytes)
+            .field("factor_entries", &self.factor.len())
+            .finish()
+    }
+}
+
+fn failed(what: &str, e: impl std::fmt::Debug) -> SolveError {
+    SolveError::Failed(format!("ldlt: {what}: {e:?}"))
+}
+
+impl Ldlt {
+    /// An LDL^T backend refusing factors larger than `budget_mib` MiB.
+    pub fn new(budget_mib: f64) -> Self {
+        Self {
+            budget_bytes: (budget_mib * 1024.0 * 1024.0) as usize,
+            matrix: UpperCsc::default(),
+            symbolic: None,
+            factor: Vec::new(),
+            rhs: Mat::new(),
+            memory: None,
+        }
+    }
+
+    fn pattern(m: &UpperCsc) -> SymbolicSparseColMatRef<'_, usize> {
+        SymbolicSparseColMatRef::new_checked(m.dim, m.dim, &m.col_ptr, None, &m.row_indices)
+    }
+}
+
+/// A work stack of at least `req`, reusing `memory` while it is large enough.
+fn stack(
+    memory: &mut Option<(StackReq, MemBuffer)>,
+    req: StackReq,
+) -> Result<&mut MemStack, SolveError> {
+    let big_enough = memory.as_ref().is_some_and(|(have, _)| {
+        have.size_bytes() >= req.size_bytes() && have.align_bytes() >= req.align_bytes()
+    });
+    if !big_enough {
+        *memory = Some((
+            req,
+            MemBuffer::try_new(req).map_err(|e| failed("workspace", e))?,
+        ));
+    }
+    let (_, buffer) = memory.as_mut().expect("allocated above");
+    Ok(MemStack::new(buffer))
+}
+
+impl GlobalSolver for Ldlt {
+    fn prepare(&mut self, system: &GlobalSystem) -> Result<PrepareStats, SolveError> {
+        let matrix = system.assemble_upper();
+        let reuse = self.symbolic.is_some()
+            && matrix.col_ptr == self.matrix.col_ptr
+            && matrix.row_indices == self.matrix.row_indices;
+        self.matrix = matrix;
+        if !reuse {
+            self.symbolic = None;
+            let analysed = factorize_symbolic_cholesky(
+                Self::pattern(&self.matrix),
+                Side::Upper,
+                SymmetricOrdering::Amd,
+                CholeskySymbolicParams::default(),
+            )
+            .map_err(|e| failed("symbolic analysis", e))?;
+            self.symbolic = Some(analysed);
+        }
+        let Self {
+            matrix,
+            symbolic,
+            factor,
+            rhs,
+            memory,
+            budget_bytes,
+        } = self;
+        let symbolic = symbolic.as_ref().expect("analysed above");
+        let par = Par::rayon(0);
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(3, Par::Seq),
+        ]);
+        let bytes = symbolic.len_val() * size_of::<f64>() + req.size_bytes();
+        if bytes > *budget_bytes {
+            return Err(SolveError::Failed(format!(
+                "ldlt: the factor of this {}-unknown system needs {:.0} MiB, over the budget of {:.0} MiB \
+                 (raise it with ldlt:budget_mib=N, or use an iterative solver)",
+                matrix.dim,
+                bytes as f64 / 1048576.0,
+                *budget_bytes as f64 / 1048576.0
+            )));
+        }
+        factor.clear();
+        factor.resize(symbolic.len_val(), 0.0);
+        let a = SparseColMatRef::new(Self::pattern(matrix), &matrix.values);
+        symbolic
+            .factorize_numeric_ldlt::<f64>(
+                factor,
+                a,
+                Side::Upper,
+                LdltRegularization::default(),
+                par,
+                stack(memory, req)?,
+                Default::default(),
+            )
+            .map_err(|e| failed("numeric factorisation", e))?;
+        if rhs.nrows() != matrix.dim {
+            *rhs = Mat::zeros(matrix.dim, 3);
+        }
+        Ok(PrepareStats {
+            factor_entries: factor.len(),
+            symbolic_reused: reuse,
+        })
+    }
+
+    fn solve(
+        &mut self,
+        _system: &GlobalSystem,
+        b: &[Vec3],
+        x: &mut [Vec3],
+    ) -> Result<InnerStats, SolveError> {
+        let Self {
+            symbolic,
+            factor,
+            rhs,
+            memory,
+            ..
+        } = self;
+        let symbolic = symbolic
+            .as_ref()
+            .ok_or_else(|| failed("solve", "not factorised"))?;
+        for (j, bj) in b.iter().enumerate() {
+            for c in 0..3 {
+                rhs[(j, c)] = bj[c];
+            }
+        }
+        let req = symbolic.solve_in_place_scratch::<f64>(3, Par::Seq);
+        LdltRef::new(symbolic, factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs.as_mut(),
+            Par::Seq,
+            stack(memory, req)?,
+        );
+        for (j, xj) in x.iter_mut().enumerate() {
+            *xj = Vec3::new(rhs[(j, 0)], rhs[(j, 1)], rhs[(j, 2)]);
+        }
+        Ok(InnerStats {
+            iterations: 1,
+            residual: 0.0,
+        })
+    }
+}

@@ -1,0 +1,42 @@
+//! Vector operations shared by every iterative backend, on the three right-hand sides at once
+//! (one `Vec3` per particle holds a row of the N x 3 block). Reductions are column-wise and
+//! summed in a fixed order, so results do not depend on the thread count.
+
+use pf_core::Vec3;
+use pf_core::parallel::deterministic_sum;
+use rayon::prelude::*;
+
+/// Column-wise dot products `(a_x . b_x, a_y . b_y, a_z . b_z)`.
+pub fn dot3(a: &[Vec3], b: &[Vec3]) -> Vec3 {
+    deterministic_sum(a.len(), |j| a[j].component_mul(&b[j]))
+}
+
+/// The Frobenius norm of the N x 3 block.
+pub fn norm(a: &[Vec3]) -> f64 {
+    dot3(a, a).sum().sqrt()
+}
+
+/// `y += alpha (column-wise) * x`.
+pub fn axpy(alpha: &Vec3, x: &[Vec3], y: &mut [Vec3]) {
+    y.par_iter_mut()
+        .zip(x.par_iter())
+        .for_each(|(y, x)| *y += alpha.component_mul(x));
+}
+
+/// `out = r / diag`, the Jacobi preconditioner (or a Jacobi correction).
+pub fn scale_by_inverse(diag: &[f64], r: &[Vec3], out: &mut [Vec3]) {
+    out.par_iter_mut()
+        .zip(r.par_iter().zip(diag.par_iter()))
+        .for_each(|(o, (r, d))| *o = r / *d);
+}
+
+/// Column-wise `num / den`, with 0 where the denominator is not positive (a column that has
+/// converged exactly, or a breakdown).
+pub fn safe_ratio(num: &Vec3, den: &Vec3) -> Vec3 {
+    Vec3::from_fn(|c, _| if den[c] > 0.0 { num[c] / den[c] } else { 0.0 })
+}
+
+/// Resizes a work buffer to `n` rows (allocates only when the scene grows).
+pub fn fit(buffer: &mut Vec<Vec3>, n: usize) {
+    buffer.resize(n, Vec3::zeros());
+}
