@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use pf_core::{Solver, StepRecord};
+use pf_scenes::format::FormulationSpec;
 use pf_scenes::{Scene, World};
 use serde::Serialize;
 
@@ -14,15 +15,22 @@ use crate::meta::{Metadata, peak_rss_mib};
 use crate::output::{create_result_dir, scratch_dir};
 use crate::report::{RunFigures, StepsCsv, write_json};
 
-/// The solver used when neither `--solver` nor the scene names one.
-pub const DEFAULT_SOLVER: &str = "diagonal";
+/// The solver used when neither `--solver` nor the scene names one: the exact diagonal solve
+/// for `selection`, Jacobi-preconditioned CG for `centered` (any size, no factor in memory).
+pub fn default_solver(formulation: FormulationSpec) -> &'static str {
+    match formulation {
+        FormulationSpec::Selection => "diagonal",
+        FormulationSpec::Centered => "cg:precond=jacobi",
+    }
+}
 
 /// Options of `pfbench run`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct RunArgs {
     /// Scene file (JSON); without it, the built-in small dam break (about 5,000 particles).
     pub scene: Option<PathBuf>,
-    /// Solver spec (see `pfbench solvers`); default: the scene's `solver`, else `diagonal`.
+    /// Solver spec (see `pfbench solvers`); default: the scene's `solver`, else `diagonal`
+    /// (selection) or `cg:precond=jacobi` (centered).
     #[arg(long)]
     pub solver: Option<String>,
     /// Number of time steps; default: the scene's `steps`.
@@ -163,7 +171,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         .solver
         .clone()
         .or_else(|| scene.solver.clone())
-        .unwrap_or_else(|| DEFAULT_SOLVER.to_string());
+        .unwrap_or_else(|| default_solver(scene.formulation).to_string());
     let (solver_info, mut solver) = SolverInfo::build(&spec)?;
     let steps = args.steps.unwrap_or(scene.steps);
     let pool = thread_pool(args.threads)?;

@@ -7,7 +7,8 @@ fn print_entries(title: &str, entries: &[Entry]) {
     for e in entries {
         println!("  {:<12} {}", e.name, e.help);
         for p in e.params {
-            println!("      {}={:<10} {}", p.name, p.default, p.help);
+            let setting = format!("{}={}", p.name, p.default);
+            println!("      {setting:<24} {}", p.help);
         }
     }
 }
