@@ -33,6 +33,9 @@ pub struct RunArgs {
     /// (selection) or `cg:precond=jacobi` (centered).
     #[arg(long)]
     pub solver: Option<String>,
+    /// Override the scene's formulation (`selection` or `centered`).
+    #[arg(long, value_parser = parse_formulation)]
+    pub formulation: Option<FormulationSpec>,
     /// Number of time steps; default: the scene's `steps`.
     #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
@@ -59,6 +62,15 @@ pub fn at_least_one(text: &str) -> Result<usize, String> {
         Ok(0) => Err("must be at least 1".into()),
         Ok(n) => Ok(n),
         Err(_) => Err(format!("'{text}' is not a whole number")),
+    }
+}
+
+/// Parses a formulation name as the scene format spells it.
+pub fn parse_formulation(text: &str) -> Result<FormulationSpec, String> {
+    match text {
+        "selection" => Ok(FormulationSpec::Selection),
+        "centered" => Ok(FormulationSpec::Centered),
+        _ => Err(format!("'{text}' is not a formulation; use selection or centered")),
     }
 }
 
@@ -166,7 +178,10 @@ fn progress(steps: usize, quiet: bool) -> ProgressBar {
 
 /// Runs `pfbench run`; returns the run's status.
 pub fn run(args: &RunArgs) -> Result<RunStatus> {
-    let (scene, scene_file) = load_scene(args.scene.as_deref())?;
+    let (mut scene, scene_file) = load_scene(args.scene.as_deref())?;
+    if let Some(f) = args.formulation {
+        scene.formulation = f;
+    }
     let spec = args
         .solver
         .clone()
