@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The foundation's measurement: dam_break_30k with the exact diagonal backend, 80 steps, on
-# 1 and 2 threads, with peak memory from /usr/bin/time when it exists. Writes
+# 1 and 2 threads (summary.json records the peak resident memory). Writes
 # results/dam_break_30k-threads/threads-N/{steps.csv,summary.json}. About 30 s on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -11,7 +11,7 @@ for formulation in selection centered; do
   list="$solvers"
   [ "$formulation" = selection ] && list="diagonal $list"
   for solver in $list; do
-    dir="results/solvers_30k/$formulation/$(echo "$solver" | tr ':=+,' '_-p_')"
+    dir="results/solvers_30k/$formulation/$(echo "$solver" | sed 's/[:=,]/_/g; s/+/-plus-/g')"
     ./target/release/pfbench run bench-scenes/dam_break_30k.json --formulation "$formulation" \
       --solver "$solver" --steps 80 --threads 2 --out "$dir" --force --quiet \
       || echo "$formulation $solver: exit $?"
