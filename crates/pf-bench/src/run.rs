@@ -70,7 +70,9 @@ pub fn parse_formulation(text: &str) -> Result<FormulationSpec, String> {
     match text {
         "selection" => Ok(FormulationSpec::Selection),
         "centered" => Ok(FormulationSpec::Centered),
-        _ => Err(format!("'{text}' is not a formulation; use selection or centered")),
+        _ => Err(format!(
+            "'{text}' is not a formulation; use selection or centered"
+        )),
     }
 }
 
@@ -96,6 +98,7 @@ struct Summary<'a> {
     solver: SolverInfo,
     fluid_particles: usize,
     boundary_particles: usize,
+    build_s: f64,
     figures: RunFigures,
     peak_rss_mib: Option<f64>,
     metadata: Metadata,
@@ -197,11 +200,13 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
     create_result_dir(&out, args.force)?;
     let metadata = Metadata::collect(pool.current_num_threads());
 
-    let world = World::build(&scene);
+    let built = std::time::Instant::now();
+    let world = World::build(&scene)?;
+    let build_s = built.elapsed().as_secs_f64();
     let (fluid_n, boundary_n) = (world.fluid.len(), world.boundary.len());
     if !args.quiet {
         eprintln!(
-            "{}: {fluid_n} fluid and {boundary_n} boundary particles, solver {}, {} steps, {} threads",
+            "{}: {fluid_n} fluid and {boundary_n} boundary particles (built in {build_s:.2} s), solver {}, {} steps, {} threads",
             scene.name, solver_info.spec, steps, metadata.threads
         );
     }
@@ -258,6 +263,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         solver: solver_info,
         fluid_particles: fluid_n,
         boundary_particles: boundary_n,
+        build_s,
         figures,
         peak_rss_mib: peak_rss_mib(),
         metadata,

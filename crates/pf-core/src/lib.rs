@@ -22,7 +22,7 @@ pub type Vec3 = nalgebra::Vector3<f64>;
 pub use constraint::{LocalProjection, Relaxation};
 pub use kernel::CubicSpline;
 pub use metrics::{StepRecord, StepStatus};
-pub use particles::{Aabb, Boundary, Fluid};
+pub use particles::{Aabb, Boundary, Fluid, Region};
 pub use solver::{Accelerator, GlobalSolver, InnerStats, PrepareStats, SolveError, Solver};
 pub use step::{Scheme, StepError, Stepper, StopRule, TimeStepControl};
 pub use system::{DiagonalSolve, Formulation, GlobalSystem};

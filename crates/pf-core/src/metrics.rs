@@ -52,7 +52,7 @@ pub struct StepRecord {
     pub density_error_max: f64,
     /// Largest fluid speed at the end of the step (m/s).
     pub max_speed: f64,
-    /// Fluid particles outside the container at the end of the step.
+    /// Fluid particles outside the container or inside an obstacle at the end of the step.
     pub escaped: usize,
 }
 

@@ -119,3 +119,10 @@ impl Boundary {
         self.x.is_empty()
     }
 }
+
+/// A solid region the fluid must stay out of (an obstacle); fluid particles inside one count
+/// as escaped.
+pub trait Region: Send + Sync + std::fmt::Debug {
+    /// Whether `p` lies inside the region.
+    fn contains(&self, p: &Vec3) -> bool;
+}

@@ -19,7 +19,7 @@ use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::parallel::{deterministic_sum, max_and_finite};
 use crate::solver::{SolveError, Solver};
 use crate::system::{Formulation, GlobalSystem, SystemBuffers};
-use crate::{Aabb, Boundary, CubicSpline, Fluid, Vec3};
+use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
 
 /// The common stop rule of the outer iterations (DESIGN 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,6 +125,7 @@ pub struct Stepper {
     work: Work,
     steps: usize,
     time: f64,
+    obstacles: Vec<std::sync::Arc<dyn Region>>,
 }
 
 impl Stepper {
@@ -156,7 +157,20 @@ impl Stepper {
             work: Work::default(),
             steps: 0,
             time: 0.0,
+            obstacles: Vec::new(),
         }
+    }
+
+    /// The same simulation with solid obstacles: fluid particles inside one count as escaped
+    /// (their boundary particles must be part of the boundary given to [`Stepper::new`]).
+    pub fn with_obstacles(mut self, obstacles: Vec<std::sync::Arc<dyn Region>>) -> Self {
+        self.obstacles = obstacles;
+        self
+    }
+
+    /// The densities at the end of the last step, in the fluid's memory order.
+    pub fn densities(&self) -> &[f64] {
+        &self.work.density
     }
 
     /// The parameters.
@@ -374,10 +388,15 @@ impl Stepper {
         };
         let (max, finite) = max_and_finite(n, error);
         let (speed, speed_finite) = max_and_finite(n, |i| fluid.v[i].norm());
-        let escaped = match &self.scheme.container {
-            Some(b) => fluid.x.par_iter().filter(|p| !b.contains(p)).count(),
-            None => 0,
-        };
+        let (container, obstacles) = (&self.scheme.container, &self.obstacles);
+        let escaped = fluid
+            .x
+            .par_iter()
+            .filter(|p| {
+                container.as_ref().is_some_and(|b| !b.contains(p))
+                    || obstacles.iter().any(|o| o.contains(p))
+            })
+            .count();
         let nan_or = |v: f64, ok: bool| if ok { v } else { f64::NAN };
         (
             mean,

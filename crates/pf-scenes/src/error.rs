@@ -26,6 +26,16 @@ pub enum SceneError {
         /// What is wrong.
         message: String,
     },
+    /// An obstacle mesh that cannot be read or is not closed.
+    #[error("{file}: obstacles[{index}]: {message}")]
+    Mesh {
+        /// The mesh file (or built-in name).
+        file: String,
+        /// Which obstacle.
+        index: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// A value that parses but makes no valid scene.
     #[error("{origin}: field '{field}': {message}")]
     Invalid {

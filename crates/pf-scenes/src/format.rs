@@ -77,6 +77,9 @@ pub struct Scene {
     pub container: Option<BoxSpec>,
     /// Fluid blocks, each filled with a cubic lattice.
     pub fluid_blocks: Vec<FluidBlock>,
+    /// Collision objects, sampled as boundary particles; absent: none is built.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<ObstacleSpec>,
     /// Time step control.
     #[serde(default)]
     pub time_step: TimeStepSpec,
@@ -104,6 +107,32 @@ pub struct Scene {
     /// The solver spec `pfbench run` uses unless `--solver` says otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub solver: Option<String>,
+    /// The directory OBJ paths are relative to (the scene file's; not part of the format).
+    #[serde(skip)]
+    pub base_dir: Option<std::path::PathBuf>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A collision object: a built-in mesh (`sphere`, `box`, `torus`, `statue`) or an OBJ file
+/// (a path relative to the scene file), scaled, then rotated (degrees about x, y, z), then
+/// moved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// A built-in mesh name or a path to a closed OBJ mesh.
+    pub mesh: String,
+    /// Uniform scale.
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// Rotation in degrees about x, then y, then z.
+    #[serde(default = "zero")]
+    pub rotate: [f64; 3],
+    /// Translation (m).
+    #[serde(default = "zero")]
+    pub translate: [f64; 3],
 }
 
 /// An axis-aligned box (m).

@@ -5,6 +5,10 @@
 pub mod error;
 pub mod format;
 pub mod generate;
+pub mod mesh;
+pub mod procedural;
+pub mod sampling;
+pub mod solid;
 pub mod validate;
 pub mod world;
 
@@ -37,5 +41,7 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
         origin: origin.clone(),
         io,
     })?;
-    parse(&text, &origin)
+    let mut scene = parse(&text, &origin)?;
+    scene.base_dir = path.parent().map(Path::to_path_buf);
+    Ok(scene)
 }

@@ -81,6 +81,17 @@ pub fn validate(scene: &Scene) -> Result<(), Invalid> {
     if let Some(c) = &scene.container {
         valid_box("container", c)?;
     }
+    for (k, o) in scene.obstacles.iter().enumerate() {
+        positive(&format!("obstacles[{k}].scale"), o.scale)?;
+        finite3(&format!("obstacles[{k}].rotate"), &o.rotate)?;
+        finite3(&format!("obstacles[{k}].translate"), &o.translate)?;
+        if o.mesh.trim().is_empty() {
+            return fail(
+                format!("obstacles[{k}].mesh"),
+                "give a built-in mesh name or an OBJ path",
+            );
+        }
+    }
     validate_blocks(scene)
 }
 

@@ -1,53 +1,132 @@
 //! Building a scene into particles and the core's parameters: the fluid, the boundary
-//! particles, and a [`pf_core::step::Scheme`] ready for a [`pf_core::Stepper`].
+//! particles (container walls and obstacle surfaces), the obstacles' solids, and a
+//! [`pf_core::step::Scheme`] ready for a [`pf_core::Stepper`].
+
+use std::path::PathBuf;
+use std::sync::Arc;
 
 use pf_core::step::Scheme;
 use pf_core::{
-    Aabb, Fluid, Formulation, LocalProjection, Relaxation, Stepper, StopRule, TimeStepControl, Vec3,
+    Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, Stepper, StopRule,
+    TimeStepControl, Vec3,
 };
 
-use crate::format::{FormulationSpec, RelaxationSpec, Scene};
+use crate::error::SceneError;
+use crate::format::{FormulationSpec, ObstacleSpec, RelaxationSpec, Scene};
 use crate::generate::{fill_block, sample_box_walls};
+use crate::mesh::TriangleMesh;
+use crate::procedural;
+use crate::sampling::poisson_disk;
+use crate::solid::{Obstacle, Solid};
 
-/// A built scene: particles and parameters.
+/// A built scene: particles, obstacles and parameters.
 #[derive(Clone, Debug)]
 pub struct World {
     /// The core parameters.
     pub scheme: Scheme,
     /// The fluid particles (stable ids in block order).
     pub fluid: Fluid,
-    /// Boundary particle positions (the core computes their `psi`).
+    /// Boundary particle positions: the container's, then each obstacle's (the core computes
+    /// their `psi`).
     pub boundary: Vec<Vec3>,
+    /// The obstacles as solids.
+    pub obstacles: Vec<Arc<Obstacle>>,
+}
+
+/// Where an obstacle's mesh comes from, for error messages.
+fn mesh_origin(scene: &Scene, spec: &ObstacleSpec) -> (String, Option<PathBuf>) {
+    if procedural::NAMES.contains(&spec.mesh.as_str()) {
+        return (format!("built-in mesh '{}'", spec.mesh), None);
+    }
+    let path = match &scene.base_dir {
+        Some(dir) => dir.join(&spec.mesh),
+        None => PathBuf::from(&spec.mesh),
+    };
+    (path.display().to_string(), Some(path))
+}
+
+/// The closed parts of obstacle `index`, transformed.
+fn obstacle_parts(scene: &Scene, index: usize) -> Result<Vec<TriangleMesh>, SceneError> {
+    let spec = &scene.obstacles[index];
+    let (file, path) = mesh_origin(scene, spec);
+    let error = |message: String| SceneError::Mesh {
+        file: file.clone(),
+        index,
+        message,
+    };
+    let parts = match path {
+        None => procedural::parts(&spec.mesh).unwrap_or_default(),
+        Some(p) => {
+            let mesh = TriangleMesh::read_obj(&p).map_err(|e| {
+                error(format!(
+                    "cannot read the OBJ file ({e}); built-in meshes: {}",
+                    procedural::NAMES.join(", ")
+                ))
+            })?;
+            vec![mesh]
+        }
+    };
+    parts
+        .into_iter()
+        .map(|m| {
+            m.check_closed().map_err(&error)?;
+            Ok(m.transformed(spec.scale, spec.rotate, spec.translate))
+        })
+        .collect()
 }
 
 impl World {
     /// Generates the particles of a validated scene; only what the scene holds is built.
-    pub fn build(scene: &Scene) -> Self {
+    pub fn build(scene: &Scene) -> Result<Self, SceneError> {
         let r = scene.particle_radius;
+        let mut boundary = scene
+            .container
+            .as_ref()
+            .map(|c| sample_box_walls(c, r))
+            .unwrap_or_default();
+        let mut obstacles = Vec::with_capacity(scene.obstacles.len());
+        for index in 0..scene.obstacles.len() {
+            let parts: Vec<Solid> = obstacle_parts(scene, index)?
+                .into_iter()
+                .map(|m| Solid::new(m, 4.0 * r))
+                .collect();
+            boundary.extend(poisson_disk(&parts, r, 0x5eed + index as u64));
+            obstacles.push(Arc::new(Obstacle { parts }));
+        }
+        // Lattice points inside an obstacle or within 2r of its surface are not generated.
+        let clear = |p: &Vec3| {
+            obstacles
+                .iter()
+                .all(|o| !o.inside(p) && !o.near_surface(p, 2.0 * r))
+        };
         let (mut x, mut v) = (Vec::new(), Vec::new());
         for block in &scene.fluid_blocks {
-            let points = fill_block(block, r);
+            let points: Vec<Vec3> = fill_block(block, r)
+                .into_iter()
+                .filter(|p| clear(p))
+                .collect();
             v.extend(std::iter::repeat_n(
                 Vec3::from(block.velocity),
                 points.len(),
             ));
             x.extend(points);
         }
-        let boundary = scene
-            .container
-            .as_ref()
-            .map(|c| sample_box_walls(c, r))
-            .unwrap_or_default();
-        Self {
+        Ok(Self {
             scheme: scheme_of(scene),
             fluid: Fluid::new(x, v),
             boundary,
-        }
+            obstacles,
+        })
     }
 
     /// The simulation of this world.
     pub fn into_stepper(self) -> Stepper {
-        Stepper::new(self.scheme, self.fluid, self.boundary)
+        let regions: Vec<Arc<dyn Region>> = self
+            .obstacles
+            .into_iter()
+            .map(|o| o as Arc<dyn Region>)
+            .collect();
+        Stepper::new(self.scheme, self.fluid, self.boundary).with_obstacles(regions)
     }
 }
 

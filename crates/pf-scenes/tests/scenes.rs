@@ -33,17 +33,32 @@ fn every_bench_scene_parses_and_builds() {
     assert!(files.len() >= 3);
     for f in files {
         let scene = load(&f).unwrap_or_else(|e| panic!("{e}"));
-        let world = World::build(&scene);
+        let world = World::build(&scene).unwrap();
         assert!(!world.fluid.is_empty(), "{}", f.display());
     }
 }
 
+/// Fluid particle counts of the bench scenes and their targets (the paper's counts, within 2%).
+const COUNTS: &[(&str, usize, f64)] = &[
+    ("dam_break_small.json", 5_000, 0.0),
+    ("dam_break_30k.json", 30_000, 0.0),
+    ("dam_break_88k.json", 88_000, 0.0),
+    ("double_dam_break_128k.json", 128_000, 0.02),
+    ("obstacle_298k.json", 298_000, 0.02),
+    ("double_dam_break_small.json", 4_000, 0.25),
+    ("obstacle_small.json", 4_000, 0.25),
+];
+
 #[test]
-fn dam_break_30k_matches_splishsplash_counts() {
-    let world = World::build(&load(&bench_scenes().join("dam_break_30k.json")).unwrap());
-    assert_eq!(world.fluid.len(), 30_000);
-    let small = World::build(&load(&bench_scenes().join("dam_break_small.json")).unwrap());
-    assert_eq!(small.fluid.len(), 5_000);
+fn scene_particle_counts_match_their_targets() {
+    for &(file, target, tolerance) in COUNTS {
+        let world = World::build(&load(&bench_scenes().join(file)).unwrap()).unwrap();
+        let n = world.fluid.len() as f64;
+        assert!(
+            (n - target as f64).abs() <= tolerance * target as f64,
+            "{file}: {n} fluid particles, target {target}"
+        );
+    }
 }
 
 const VALID: &str = r#"{
@@ -163,7 +178,7 @@ fn mean_speed(v: &[Vec3]) -> f64 {
 fn hydrostatic_column_settles() {
     let scene = load(&bench_scenes().join("hydrostatic_column.json")).unwrap();
     let height = scene.fluid_blocks[0].max[1] - scene.fluid_blocks[0].min[1];
-    let mut sim = World::build(&scene).into_stepper();
+    let mut sim = World::build(&scene).unwrap().into_stepper();
     let mut solver = diagonal();
     let mut speed_at_half = None;
     let mut last: Option<StepRecord> = None;
@@ -197,7 +212,7 @@ fn dam_break_small_is_bitwise_identical_on_one_and_two_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            let mut sim = World::build(&scene).into_stepper();
+            let mut sim = World::build(&scene).unwrap().into_stepper();
             let mut solver = diagonal();
             let iterations: Vec<usize> = (0..20)
                 .map(|_| sim.step(&mut solver).unwrap().outer_iterations)

@@ -24,7 +24,7 @@ fn scene(name: &str, formulation: &str) -> Scene {
 
 /// A simulation advanced by `steps` steps with `spec`.
 fn advanced(scene: &Scene, spec: &str, steps: usize) -> Stepper {
-    let mut sim = World::build(scene).into_stepper();
+    let mut sim = World::build(scene).unwrap().into_stepper();
     let mut solver = from_spec(spec).unwrap();
     for _ in 0..steps {
         sim.step(&mut solver).unwrap();
@@ -235,7 +235,7 @@ fn one_iteration_solvers_do_exactly_one_inner_iteration() {
     for formulation in ["selection", "centered"] {
         let sc = scene("dam_break_small.json", formulation);
         for spec in ["cg-1", "jacobi-1", "chebyshev"] {
-            let mut sim = World::build(&sc).into_stepper();
+            let mut sim = World::build(&sc).unwrap().into_stepper();
             let mut solver = from_spec(spec).unwrap();
             for _ in 0..15 {
                 let r = sim.step(&mut solver).unwrap();
@@ -277,7 +277,7 @@ fn exact_global_step(spec: &str) -> bool {
 fn every_solver_runs_dam_break_small_close_to_ldlt() {
     for formulation in ["selection", "centered"] {
         let sc = scene("dam_break_small.json", formulation);
-        let start = World::build(&sc).fluid.x;
+        let start = World::build(&sc).unwrap().fluid.x;
         let reference = advanced(&sc, "ldlt", 30).fluid().positions_by_id();
         let d = 2.0 * sc.particle_radius;
         let motion = reference
@@ -290,7 +290,7 @@ fn every_solver_runs_dam_break_small_close_to_ldlt() {
             if spec == "diagonal" && formulation == "centered" {
                 continue;
             }
-            let mut sim = World::build(&sc).into_stepper();
+            let mut sim = World::build(&sc).unwrap().into_stepper();
             let mut solver = from_spec(spec).unwrap();
             for _ in 0..30 {
                 let r = sim.step(&mut solver).unwrap();
@@ -332,7 +332,7 @@ fn centered_formulation_keeps_momentum_at_any_tau() {
       "time_step": { "fixed": 0.002 }, "formulation": "centered"
     }"#;
     let scene = pf_scenes::parse(text, "block").unwrap();
-    let mut world = World::build(&scene);
+    let mut world = World::build(&scene).unwrap();
     // Compress to 0.85 of the lattice spacing and jitter, so constraints are active.
     let x0 = world.fluid.x[0];
     let velocities = rhs(world.fluid.len());

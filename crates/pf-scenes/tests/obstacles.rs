@@ -1,0 +1,147 @@
+//! Obstacles: Poisson-disk sampling, inside tests against analytic shapes, fluid generation
+//! around obstacles, OBJ round trips and mesh errors.
+
+use nalgebra::Vector3;
+use pf_scenes::mesh::TriangleMesh;
+use pf_scenes::procedural::{sphere, unit_box};
+use pf_scenes::sampling::poisson_disk;
+use pf_scenes::solid::Solid;
+use pf_scenes::{SceneError, World, parse};
+
+type Vec3 = Vector3<f64>;
+
+/// Deterministic points in [-1, 1]^3.
+fn probes(n: usize) -> Vec<Vec3> {
+    let mut s = 0x1234_5678_9abc_def1u64;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    (0..n).map(|_| Vec3::new(next(), next(), next())).collect()
+}
+
+#[test]
+fn poisson_samples_on_a_unit_sphere_keep_their_distance_and_cover_it() {
+    let radius = 0.05;
+    let unit = Solid::new(sphere(5).transformed(2.0, [0.0; 3], [0.0; 3]), 0.1);
+    let samples = poisson_disk(std::slice::from_ref(&unit), radius, 7);
+    let mut closest = f64::INFINITY;
+    for (i, a) in samples.iter().enumerate() {
+        for b in &samples[i + 1..] {
+            closest = closest.min((a - b).norm());
+        }
+    }
+    assert!(closest >= radius, "two samples {closest} apart");
+    // Every point of the sphere has a sample within 2 radii: no empty patch.
+    let gap = probes(4000)
+        .iter()
+        .filter(|p| p.norm() > 1e-3)
+        .map(|p| p.normalize())
+        .map(|q| {
+            samples
+                .iter()
+                .map(|s| (s - q).norm())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max);
+    assert!(gap < 2.0 * radius, "an empty patch of radius {gap}");
+    // And every sample lies on the sphere.
+    assert!(samples.iter().all(|s| (s.norm() - 1.0).abs() < 2e-3));
+}
+
+#[test]
+fn inside_test_agrees_with_analytic_sphere_and_box() {
+    let ball = Solid::new(sphere(4).transformed(2.0, [0.0; 3], [0.0; 3]), 0.1);
+    let cube = Solid::new(unit_box().transformed(1.2, [0.0; 3], [0.0; 3]), 0.1);
+    for p in probes(20_000) {
+        let r = p.norm();
+        // The icosphere lies between radius cos(edge/2) and 1; skip that thin shell.
+        if (r - 1.0).abs() > 2e-3 {
+            assert_eq!(ball.inside(&p), r < 1.0, "sphere at {p:?}");
+        }
+        let m = p.abs().max();
+        if (m - 0.6).abs() > 1e-9 {
+            assert_eq!(cube.inside(&p), m < 0.6, "box at {p:?}");
+        }
+    }
+}
+
+const SCENE: &str = r#"{
+  "name": "obstacle",
+  "particle_radius": 0.025,
+  "container": { "min": [-0.5, 0, -0.5], "max": [0.5, 1, 0.5] },
+  "fluid_blocks": [ { "min": [-0.5, 0, -0.5], "max": [0.5, 0.6, 0.5] } ],
+  "obstacles": [ { "mesh": "MESH", "scale": 0.4, "rotate": [0, 30, 0], "translate": [0, 0.25, 0] } ]
+}"#;
+
+#[test]
+fn no_fluid_particle_is_generated_inside_or_next_to_an_obstacle() {
+    for mesh in ["sphere", "box", "torus", "statue"] {
+        let scene = parse(&SCENE.replace("MESH", mesh), "test.json").unwrap();
+        let world = World::build(&scene).unwrap();
+        let obstacle = &world.obstacles[0];
+        let plain = World::build(&parse(&SCENE.replace(r#"{ "mesh": "MESH", "scale": 0.4, "rotate": [0, 30, 0], "translate": [0, 0.25, 0] }"#, ""), "t").unwrap()).unwrap();
+        assert!(
+            world.fluid.len() < plain.fluid.len(),
+            "{mesh} removed no fluid"
+        );
+        for p in &world.fluid.x {
+            assert!(
+                !obstacle.inside(p) && !obstacle.near_surface(p, 0.05),
+                "{mesh}: fluid at {p:?}"
+            );
+        }
+        // Its boundary samples were added to the container's.
+        assert!(world.boundary.len() > plain.boundary.len(), "{mesh}");
+    }
+}
+
+#[test]
+fn an_obj_file_gives_the_same_samples_as_the_procedural_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = sphere(3);
+    std::fs::write(dir.path().join("ball.obj"), mesh.to_obj()).unwrap();
+    let read = TriangleMesh::read_obj(&dir.path().join("ball.obj")).unwrap();
+    assert_eq!(
+        (read.vertices.len(), read.triangles.len()),
+        (mesh.vertices.len(), mesh.triangles.len())
+    );
+    let text = SCENE.replace("MESH", "ball.obj");
+    let scene_file = dir.path().join("scene.json");
+    std::fs::write(&scene_file, &text).unwrap();
+    let from_obj = World::build(&pf_scenes::load(&scene_file).unwrap()).unwrap();
+    let built_in = World::build(&parse(&SCENE.replace("MESH", "sphere"), "t").unwrap()).unwrap();
+    assert_eq!(from_obj.boundary.len(), built_in.boundary.len());
+    let worst = from_obj
+        .boundary
+        .iter()
+        .zip(&built_in.boundary)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "samples differ by {worst}");
+    assert_eq!(from_obj.fluid.x, built_in.fluid.x);
+}
+
+#[test]
+fn unreadable_or_open_meshes_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene_file = dir.path().join("scene.json");
+    std::fs::write(&scene_file, SCENE.replace("MESH", "missing.obj")).unwrap();
+    let e = World::build(&pf_scenes::load(&scene_file).unwrap()).unwrap_err();
+    assert!(
+        matches!(e, SceneError::Mesh { .. }) && e.to_string().contains("missing.obj"),
+        "{e}"
+    );
+    // A box with one face missing.
+    let mut open = unit_box();
+    open.triangles.truncate(10);
+    std::fs::write(dir.path().join("open.obj"), open.to_obj()).unwrap();
+    std::fs::write(&scene_file, SCENE.replace("MESH", "open.obj")).unwrap();
+    let e = World::build(&pf_scenes::load(&scene_file).unwrap()).unwrap_err();
+    assert!(
+        e.to_string().contains("open.obj") && e.to_string().contains("not closed"),
+        "{e}"
+    );
+}
