@@ -1,10 +1,13 @@
 //! `pfbench`: Projective Fluids simulations and solver comparisons from the command line.
 
 mod builtin;
+mod frames;
 mod meta;
 mod output;
+mod render;
 mod report;
 mod run;
+mod snapshot;
 mod solvers;
 
 use std::process::ExitCode;
@@ -25,6 +28,8 @@ enum Command {
     Run(run::RunArgs),
     /// List the solvers, their parameters and defaults.
     Solvers,
+    /// Render a PNG of a scene's start, or of a frame of a run directory written with --frames.
+    Snapshot(snapshot::SnapshotArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +39,7 @@ fn main() -> ExitCode {
             run::RunStatus::Completed => ExitCode::SUCCESS,
             _ => ExitCode::from(2),
         }),
+        Command::Snapshot(args) => snapshot::snapshot(args).map(|()| ExitCode::SUCCESS),
         Command::Solvers => {
             solvers::print();
             Ok(ExitCode::SUCCESS)

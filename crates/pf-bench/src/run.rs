@@ -6,13 +6,15 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use pf_core::{Solver, StepRecord};
+use pf_core::{Solver, StepRecord, Vec3};
 use pf_scenes::format::FormulationSpec;
 use pf_scenes::{Scene, World};
 use serde::Serialize;
 
+use crate::frames::{Frame, FrameFormat, frame_path};
 use crate::meta::{Metadata, peak_rss_mib};
 use crate::output::{create_result_dir, scratch_dir};
+use crate::render::{Framing, Gif, Picture, View, framing_of};
 use crate::report::{RunFigures, StepsCsv, write_json};
 
 /// The solver used when neither `--solver` nor the scene names one: the exact diagonal solve
@@ -45,6 +47,15 @@ pub struct RunArgs {
     /// Steps left out of the timing figures (they stay in steps.csv).
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
+    /// Write a frame of the fluid every this many steps (and the boundary once) to DIR/frames/.
+    #[arg(long, value_parser = at_least_one, value_name = "EVERY")]
+    pub frames: Option<usize>,
+    /// File format of the frames.
+    #[arg(long, value_enum, default_value_t = FrameFormat::Vtk)]
+    pub format: FrameFormat,
+    /// Write an animated GIF of the run (front view) to DIR/run.gif.
+    #[arg(long)]
+    pub gif: bool,
     /// Output directory; default: a new directory under results/runs/.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -211,47 +222,51 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         );
     }
     let mut csv = StepsCsv::create(&out.join("steps.csv"))?;
+    let gif_path = out.join("run.gif");
+    let mut pictures = Pictures::new(args, &scene.name, &out, &gif_path, steps, &world)?;
     let bar = progress(steps, args.quiet);
     let plain_every = (!args.quiet && bar.is_hidden()).then(|| (steps / 10).max(1));
 
-    let (records, status, message) = pool.install(|| -> Result<_> {
-        let mut stepper = world.into_stepper();
-        let mut records: Vec<StepRecord> = Vec::with_capacity(steps);
-        for _ in 0..steps {
-            let record = match stepper.step(&mut solver) {
-                Ok(r) => r,
-                Err(e) => {
-                    let msg = format!("step {}: {e}", stepper.steps() + 1);
-                    return Ok((records, RunStatus::Failed, Some(msg)));
-                }
-            };
-            csv.push(&record)?;
-            let line = format!(
-                "{:.1} ms/step, {} outer it., density error {:.3}%",
-                record.total_ms(),
-                record.outer_iterations,
-                100.0 * record.density_error_mean
-            );
-            bar.set_message(line.clone());
-            bar.inc(1);
-            if let Some(every) = plain_every
-                && record.step % every == 0
-            {
-                eprintln!("  step {}/{steps}: {line}", record.step);
+    // Each step runs in the pool; the outputs (CSV, frames, GIF) are written from this thread.
+    let mut stepper = pool.install(|| world.into_stepper());
+    pictures.record(&stepper)?;
+    let mut records: Vec<StepRecord> = Vec::with_capacity(steps);
+    let (mut status, mut message) = (RunStatus::Completed, None);
+    for _ in 0..steps {
+        let record = match pool.install(|| stepper.step(&mut solver)) {
+            Ok(r) => r,
+            Err(e) => {
+                status = RunStatus::Failed;
+                message = Some(format!("step {}: {e}", stepper.steps() + 1));
+                break;
             }
-            let diverged = record.non_finite();
-            records.push(record);
-            if diverged {
-                let msg = format!(
-                    "NaN or infinite positions in step {} (outer iteration {}); the run stopped",
-                    records.len(),
-                    records.last().map_or(0, |r| r.outer_iterations)
-                );
-                return Ok((records, RunStatus::Diverged, Some(msg)));
-            }
+        };
+        csv.push(&record)?;
+        pictures.record(&stepper)?;
+        let line = format!(
+            "{:.1} ms/step, {} outer it., density error {:.3}%",
+            record.total_ms(),
+            record.outer_iterations,
+            100.0 * record.density_error_mean
+        );
+        bar.set_message(line.clone());
+        bar.inc(1);
+        if let Some(every) = plain_every
+            && record.step % every == 0
+        {
+            eprintln!("  step {}/{steps}: {line}", record.step);
         }
-        Ok((records, RunStatus::Completed, None))
-    })?;
+        if record.non_finite() {
+            status = RunStatus::Diverged;
+            message = Some(format!(
+                "NaN or infinite positions in step {} (outer iteration {}); the run stopped",
+                record.step, record.outer_iterations
+            ));
+            records.push(record);
+            break;
+        }
+        records.push(record);
+    }
     bar.finish_and_clear();
 
     let figures = RunFigures::of(&records, args.warmup);
@@ -280,6 +295,85 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         eprintln!("warning: {m}");
     }
     Ok(status)
+}
+
+/// The frames and the GIF a run writes as it goes.
+struct Pictures<'a> {
+    frames: Option<(usize, FrameFormat, PathBuf)>,
+    gif: Option<(usize, Gif<'a>, Framing, Vec<Vec3>)>,
+    radius: f64,
+    name: String,
+}
+
+impl<'a> Pictures<'a> {
+    fn new(
+        args: &RunArgs,
+        name: &str,
+        out: &Path,
+        gif_path: &'a Path,
+        steps: usize,
+        world: &World,
+    ) -> Result<Self> {
+        let frames = match args.frames {
+            Some(every) => {
+                let dir = out.join("frames");
+                std::fs::create_dir_all(&dir)
+                    .with_context(|| format!("{}: cannot create", dir.display()))?;
+                args.format.write(
+                    &dir.join(format!("boundary.{}", args.format.extension())),
+                    &Frame::of_points(&world.boundary),
+                )?;
+                Some((every, args.format, dir))
+            }
+            None => None,
+        };
+        let gif = if args.gif {
+            let every = args.frames.unwrap_or((steps / 60).max(1));
+            let framing = framing_of(
+                View::Front,
+                &world.boundary,
+                &world.fluid.x,
+                world.scheme.gravity.norm(),
+            );
+            Some((
+                every,
+                Gif::create(gif_path, 80)?,
+                framing,
+                world.boundary.clone(),
+            ))
+        } else {
+            None
+        };
+        Ok(Self {
+            frames,
+            gif,
+            radius: world.scheme.particle_radius,
+            name: name.to_string(),
+        })
+    }
+
+    fn record(&mut self, sim: &pf_core::Stepper) -> Result<()> {
+        let step = sim.steps();
+        if let Some((every, format, dir)) = &self.frames
+            && step.is_multiple_of(*every)
+        {
+            format.write(&frame_path(dir, step, *format), &Frame::of_fluid(sim))?;
+        }
+        if let Some((every, gif, framing, boundary)) = &mut self.gif
+            && step.is_multiple_of(*every)
+        {
+            let speed: Vec<f64> = sim.fluid().v.iter().map(|v| v.norm()).collect();
+            let picture = Picture {
+                fluid: &sim.fluid().x,
+                speed: &speed,
+                boundary,
+                radius: self.radius,
+                title: format!("{} step {step}, t = {:.3} s", self.name, sim.time()),
+            };
+            gif.push(&picture, framing)?;
+        }
+        Ok(())
+    }
 }
 
 fn print_summary(s: &Summary, out: &Path) {

@@ -137,3 +137,62 @@ fn hydrostatic_scene_runs_from_its_file() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.join("summary.json").exists());
 }
+
+#[test]
+fn frames_and_snapshots_show_the_fluid() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let run_s = run.to_str().unwrap();
+    let o = pfbench(&[
+        "run", "--steps", "4", "--frames", "2", "--format", "ply", "--gif", "--out", run_s,
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "frames/boundary.ply",
+        "frames/fluid_000000.ply",
+        "frames/fluid_000002.ply",
+        "frames/fluid_000004.ply",
+        "run.gif",
+    ] {
+        assert!(
+            std::fs::metadata(run.join(f))
+                .map(|m| m.len() > 100)
+                .unwrap_or(false),
+            "{f}"
+        );
+    }
+    let o = pfbench(&["snapshot", run_s, "--frame", "2", "--view", "top"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(run.join("snapshot-000002-top.png").exists());
+    let o = pfbench(&["snapshot", run_s, "--frame", "3"]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("no frame of step 3"),
+        "{}",
+        stderr(&o)
+    );
+
+    // The small dam break seen from the front: its block fills the left of the box.
+    let png = dir.path().join("front.png");
+    let o = pfbench(&[
+        "snapshot",
+        &scene("dam_break_small.json"),
+        "--view",
+        "front",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = image::open(&png).unwrap().to_rgb8();
+    let fluid_at = |x: u32, y: u32| {
+        let p = image.get_pixel(x, y).0;
+        p[2] > 150 && p[0] < 80 && p[1] < 100 // the colour of speed 0
+    };
+    let count = |xs: std::ops::Range<u32>| {
+        xs.flat_map(|x| (200..600).map(move |y| (x, y)))
+            .filter(|&(x, y)| fluid_at(x, y))
+            .count()
+    };
+    assert!(count(40..300) > 10_000, "no fluid on the left");
+    assert_eq!(count(450..700), 0, "fluid where the box is empty");
+}
