@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use pf_core::{Solver, StepRecord, Vec3};
+use pf_core::{Solver, StepRecord, Stepper, Vec3};
 use pf_scenes::format::FormulationSpec;
 use pf_scenes::{Scene, World};
 use serde::Serialize;
@@ -213,8 +213,10 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
 
     let built = std::time::Instant::now();
     let world = World::build(&scene)?;
+    // Building includes the core's set-up: boundary psi and the boundary grid.
+    let mut stepper = pool.install(|| world.into_stepper());
     let build_s = built.elapsed().as_secs_f64();
-    let (fluid_n, boundary_n) = (world.fluid.len(), world.boundary.len());
+    let (fluid_n, boundary_n) = (stepper.fluid().len(), stepper.boundary().len());
     if !args.quiet {
         eprintln!(
             "{}: {fluid_n} fluid and {boundary_n} boundary particles (built in {build_s:.2} s), solver {}, {} steps, {} threads",
@@ -223,12 +225,11 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
     }
     let mut csv = StepsCsv::create(&out.join("steps.csv"))?;
     let gif_path = out.join("run.gif");
-    let mut pictures = Pictures::new(args, &scene.name, &out, &gif_path, steps, &world)?;
+    let mut pictures = Pictures::new(args, &scene.name, &out, &gif_path, steps, &stepper)?;
     let bar = progress(steps, args.quiet);
     let plain_every = (!args.quiet && bar.is_hidden()).then(|| (steps / 10).max(1));
 
     // Each step runs in the pool; the outputs (CSV, frames, GIF) are written from this thread.
-    let mut stepper = pool.install(|| world.into_stepper());
     pictures.record(&stepper)?;
     let mut records: Vec<StepRecord> = Vec::with_capacity(steps);
     let (mut status, mut message) = (RunStatus::Completed, None);
@@ -312,7 +313,7 @@ impl<'a> Pictures<'a> {
         out: &Path,
         gif_path: &'a Path,
         steps: usize,
-        world: &World,
+        sim: &Stepper,
     ) -> Result<Self> {
         let frames = match args.frames {
             Some(every) => {
@@ -321,7 +322,7 @@ impl<'a> Pictures<'a> {
                     .with_context(|| format!("{}: cannot create", dir.display()))?;
                 args.format.write(
                     &dir.join(format!("boundary.{}", args.format.extension())),
-                    &Frame::of_points(&world.boundary),
+                    &Frame::of_points(&sim.boundary().x),
                 )?;
                 Some((every, args.format, dir))
             }
@@ -331,15 +332,15 @@ impl<'a> Pictures<'a> {
             let every = args.frames.unwrap_or((steps / 60).max(1));
             let framing = framing_of(
                 View::Front,
-                &world.boundary,
-                &world.fluid.x,
-                world.scheme.gravity.norm(),
+                &sim.boundary().x,
+                &sim.fluid().x,
+                sim.scheme().gravity.norm(),
             );
             Some((
                 every,
                 Gif::create(gif_path, 80)?,
                 framing,
-                world.boundary.clone(),
+                sim.boundary().x.clone(),
             ))
         } else {
             None
@@ -347,12 +348,12 @@ impl<'a> Pictures<'a> {
         Ok(Self {
             frames,
             gif,
-            radius: world.scheme.particle_radius,
+            radius: sim.scheme().particle_radius,
             name: name.to_string(),
         })
     }
 
-    fn record(&mut self, sim: &pf_core::Stepper) -> Result<()> {
+    fn record(&mut self, sim: &Stepper) -> Result<()> {
         let step = sim.steps();
         if let Some((every, format, dir)) = &self.frames
             && step.is_multiple_of(*every)
