@@ -12,6 +12,7 @@ pub mod morton;
 pub mod neighbours;
 pub mod parallel;
 pub mod particles;
+pub mod random;
 pub mod solver;
 pub mod step;
 pub mod system;

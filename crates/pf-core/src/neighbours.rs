@@ -237,17 +237,10 @@ mod tests {
         (0..csr.rows()).map(|i| csr.row(i).to_vec()).collect()
     }
 
-    /// A small deterministic generator (xorshift), so the tests need no dependency.
     fn random_points(n: usize, seed: u64, scale: f64) -> Vec<Vec3> {
-        let mut s = seed;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::random::Sequence::new(seed);
         (0..n)
-            .map(|_| Vec3::new(next(), next(), next()) * scale)
+            .map(|_| Vec3::new(rng.unit(), rng.unit(), rng.unit()) * scale)
             .collect()
     }
 

@@ -367,17 +367,11 @@ mod tests {
 
     /// A jittered lattice cluster and its neighbourhoods.
     fn cluster() -> (Vec<Vec3>, Neighbours) {
-        let mut state = 12345u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rng = crate::random::Sequence::new(12345);
         let x: Vec<Vec3> = (0..343)
             .map(|k| {
                 let lattice = Vec3::new((k % 7) as f64, (k / 7 % 7) as f64, (k / 49) as f64) * 0.05;
-                lattice + Vec3::new(next(), next(), next()) * 0.02
+                lattice + rng.signed_vec() * 0.01
             })
             .collect();
         let domain = Aabb::around(&x).unwrap().expanded(0.1);

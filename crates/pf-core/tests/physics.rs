@@ -48,16 +48,10 @@ fn block(n: usize, spacing: f64, velocity: Vec3) -> Fluid {
 /// Moves every particle by up to `dx` and changes its velocity by up to `dv` per axis, with a
 /// fixed pseudo-random sequence, to break the lattice's symmetry.
 fn jitter(fluid: &mut Fluid, dx: f64, dv: f64) {
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut rng = pf_core::random::Sequence::new(0x2545_f491_4f6c_dd1d);
     for (x, v) in fluid.x.iter_mut().zip(fluid.v.iter_mut()) {
-        *x += Vec3::new(next(), next(), next()) * dx;
-        *v += Vec3::new(next(), next(), next()) * dv;
+        *x += rng.signed_vec() * dx;
+        *v += rng.signed_vec() * dv;
     }
 }
 

@@ -7,30 +7,18 @@
 use std::collections::HashMap;
 
 use nalgebra::Vector3;
+use pf_core::random::Sequence;
 
 use crate::mesh::TriangleMesh;
 use crate::solid::Solid;
 
 type Vec3 = Vector3<f64>;
 
-/// A small deterministic generator (splitmix64) for the candidates.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Candidates per expected sample.
 const OVERSAMPLING: f64 = 10.0;
 
 /// Area-weighted random points on `mesh`.
-fn candidates(mesh: &TriangleMesh, count: usize, rng: &mut SplitMix) -> Vec<Vec3> {
+fn candidates(mesh: &TriangleMesh, count: usize, rng: &mut Sequence) -> Vec<Vec3> {
     let mut cumulative = Vec::with_capacity(mesh.triangles.len());
     let mut total = 0.0;
     for t in 0..mesh.triangles.len() {
@@ -56,7 +44,7 @@ fn candidates(mesh: &TriangleMesh, count: usize, rng: &mut SplitMix) -> Vec<Vec3
 /// Samples the surfaces of `parts` (the closed parts of one obstacle) with no two samples
 /// closer than `radius`.
 pub fn poisson_disk(parts: &[Solid], radius: f64, seed: u64) -> Vec<Vec3> {
-    let mut rng = SplitMix(seed);
+    let mut rng = Sequence::new(seed);
     // A maximal Poisson-disk set of radius r covers about 1.5 r^2 of surface per sample.
     let mut pool = Vec::new();
     for (k, part) in parts.iter().enumerate() {

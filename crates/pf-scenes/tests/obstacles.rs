@@ -12,14 +12,8 @@ type Vec3 = Vector3<f64>;
 
 /// Deterministic points in [-1, 1]^3.
 fn probes(n: usize) -> Vec<Vec3> {
-    let mut s = 0x1234_5678_9abc_def1u64;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    (0..n).map(|_| Vec3::new(next(), next(), next())).collect()
+    let mut rng = pf_core::random::Sequence::new(0x1234_5678_9abc_def1);
+    (0..n).map(|_| rng.signed_vec()).collect()
 }
 
 #[test]

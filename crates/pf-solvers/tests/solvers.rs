@@ -34,14 +34,8 @@ fn advanced(scene: &Scene, spec: &str, steps: usize) -> Stepper {
 
 /// Deterministic right-hand sides of the size of the system.
 fn rhs(n: usize) -> Vec<Vec3> {
-    let mut s = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    (0..n).map(|_| Vec3::new(next(), next(), next())).collect()
+    let mut rng = pf_core::random::Sequence::new(0x9e37_79b9_7f4a_7c15);
+    (0..n).map(|_| rng.signed_vec() * 0.5).collect()
 }
 
 fn system_of(sim: &Stepper) -> GlobalSystem<'_> {
