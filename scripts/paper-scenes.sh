@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The scenes issue's measurement: obstacle_298k with chebyshev and the exact diagonal solve
 # (80 steps, 2 threads), then each paper scene simulated with chebyshev and pictured: 1 s
-# (500 steps of 2 ms) for the dam breaks, 0.3 s (150 steps) for obstacle_298k, whose later
-# steps cost several seconds each on 2 cores. Writes results/paper_scenes/ (summaries and
+# (500 steps of 2 ms) for the single dam breaks, 0.3 s (150 steps) for the two larger scenes,
+# whose later steps cost several seconds each on 2 cores. Writes results/paper_scenes/ (summaries and
 # PNGs; the frames stay in results/runs/, which git ignores). About 60 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +14,7 @@ for solver in chebyshev diagonal; do
   $bin run bench-scenes/obstacle_298k.json --solver "$solver" --steps 80 --threads 2 \
     --out "$out/obstacle_298k-$solver" --force --quiet
 done
-for spec in "dam_break_30k 500 1s" "dam_break_88k 500 1s" "double_dam_break_128k 500 1s" \
+for spec in "dam_break_30k 500 1s" "dam_break_88k 500 1s" "double_dam_break_128k 150 0.3s" \
   "obstacle_298k 150 0.3s"; do
   set -- $spec
   run=results/runs/one-second/$1
