@@ -1,14 +1,23 @@
 //! `pfbench`: Projective Fluids simulations and solver comparisons from the command line.
 
 mod builtin;
+mod charts;
+mod compare;
+mod convergence;
 mod frames;
 mod meta;
 mod output;
+mod plot;
 mod render;
+mod replot;
 mod report;
 mod run;
+mod simulate;
 mod snapshot;
 mod solvers;
+mod sweep;
+mod table;
+mod trial;
 
 use std::process::ExitCode;
 
@@ -24,8 +33,18 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Compare solvers on scenes (the paper's Table 1): tables, CSV/JSON and plots.
+    Compare(compare::CompareArgs),
     /// Simulate one scene with one solver; writes steps.csv and summary.json.
     Run(run::RunArgs),
+    /// Mean time per step against Chebyshev's rho (the paper's Figure 4).
+    SweepRho(sweep::SweepArgs),
+    /// Choose rho the paper's way: an error-ratio estimate refined by a bounded search.
+    TuneRho(sweep::TuneArgs),
+    /// Error against run time inside one time step, per solver (Wang 2015's plots).
+    Convergence(convergence::ConvergenceArgs),
+    /// Redraw the plots of a compare, sweep-rho or convergence directory from its JSON.
+    Plot(replot::PlotArgs),
     /// List the solvers, their parameters and defaults.
     Solvers,
     /// Render a PNG of a scene's start, or of a frame of a run directory written with --frames.
@@ -34,12 +53,18 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let done = |r: anyhow::Result<()>| r.map(|()| ExitCode::SUCCESS);
     let result = match &cli.command {
+        Command::Compare(args) => done(compare::compare(args)),
+        Command::SweepRho(args) => done(sweep::sweep_rho(args)),
+        Command::TuneRho(args) => done(sweep::tune_rho(args)),
+        Command::Convergence(args) => done(convergence::convergence(args)),
+        Command::Plot(args) => done(replot::plot(args)),
         Command::Run(args) => run::run(args).map(|status| match status {
-            run::RunStatus::Completed => ExitCode::SUCCESS,
+            simulate::RunStatus::Completed => ExitCode::SUCCESS,
             _ => ExitCode::from(2),
         }),
-        Command::Snapshot(args) => snapshot::snapshot(args).map(|()| ExitCode::SUCCESS),
+        Command::Snapshot(args) => done(snapshot::snapshot(args)),
         Command::Solvers => {
             solvers::print();
             Ok(ExitCode::SUCCESS)

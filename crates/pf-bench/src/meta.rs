@@ -1,10 +1,10 @@
 //! Run metadata: what a result needs to be compared with another (commit, build, machine,
 //! threads, date).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Where and how a result was produced.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Metadata {
     /// `git rev-parse HEAD` at build time (`-dirty` when the tree had changes).
     pub commit: String,

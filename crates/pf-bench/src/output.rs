@@ -23,23 +23,27 @@ pub fn create_result_dir(dir: &Path, force: bool) -> Result<()> {
         .with_context(|| format!("{}: cannot create the output directory", dir.display()))
 }
 
-/// A fresh directory under `results/runs/` named after the scene, the solver and the time.
+/// `name` with every character but ASCII letters, digits and `-_.=+` replaced by `_`, for a
+/// file or directory name.
+pub fn path_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.=+".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// A fresh directory under `results/runs/` named after the scene, the solver (or the
+/// command) and the time.
 pub fn scratch_dir(scene: &str, solver: &str) -> PathBuf {
     let stamp = humantime::format_rfc3339_seconds(std::time::SystemTime::now())
         .to_string()
         .replace(':', "-");
-    let clean = |s: &str| -> String {
-        s.chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || "-_.=".contains(c) {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect()
-    };
-    let base = format!("{}-{}-{stamp}", clean(scene), clean(solver));
+    let base = format!("{}-{}-{stamp}", path_safe(scene), path_safe(solver));
     // Two runs in the same second get distinct directories.
     (0..)
         .map(|k| match k {

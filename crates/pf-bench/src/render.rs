@@ -81,7 +81,8 @@ pub fn framing_of(view: View, boundary: &[Vec3], fluid: &[Vec3], gravity: f64) -
 /// Image size in pixels.
 pub const SIZE: (u32, u32) = (960, 640);
 
-fn register_font() {
+/// Registers the embedded DejaVu Sans as "sans-serif" (once per process).
+pub fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The embedded font is valid; a failure would only lose the text.

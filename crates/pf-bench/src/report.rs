@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use pf_core::{StepRecord, StepStatus};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The columns of `steps.csv`, with units in their names (README.md explains each).
 pub const STEP_COLUMNS: &[&str] = &[
@@ -95,7 +95,7 @@ impl StepsCsv {
 }
 
 /// Aggregates of a run's step records (DESIGN 5); timing figures skip the warm-up steps.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct RunFigures {
     /// Steps done.
     pub steps: usize,
@@ -123,10 +123,14 @@ pub struct RunFigures {
     pub inner_iterations_per_step: f64,
     /// Steps that hit `K_max`.
     pub steps_at_max_iterations: usize,
+    /// Accelerator restarts (omega back to 1), all steps.
+    pub restarts: usize,
     /// Mean over steps of the mean density error.
     pub density_error_mean: f64,
     /// Max over steps of the max density error.
     pub density_error_max: f64,
+    /// Max over steps of the mean density error (the artifact bound's figure).
+    pub worst_mean_density_error: f64,
     /// Largest speed seen (m/s).
     pub max_speed_m_s: f64,
     /// Largest number of escaped particles in a step.
@@ -181,10 +185,15 @@ impl RunFigures {
                 .iter()
                 .filter(|r| r.status == StepStatus::MaxIterations)
                 .count(),
+            restarts: records.iter().map(|r| r.restarts).sum(),
             density_error_mean: mean(records.iter().map(|r| r.density_error_mean)),
             density_error_max: records
                 .iter()
                 .map(|r| r.density_error_max)
+                .fold(0.0, f64::max),
+            worst_mean_density_error: records
+                .iter()
+                .map(|r| r.density_error_mean)
                 .fold(0.0, f64::max),
             max_speed_m_s: records.iter().map(|r| r.max_speed).fold(0.0, f64::max),
             max_escaped: records.iter().map(|r| r.escaped).max().unwrap_or(0),

@@ -6,16 +6,17 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use pf_core::{Solver, StepRecord, Stepper, Vec3};
+use pf_core::{Solver, Stepper, Vec3};
 use pf_scenes::format::FormulationSpec;
 use pf_scenes::{Scene, World};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::frames::{Frame, FrameFormat, frame_path};
 use crate::meta::{Metadata, peak_rss_mib};
 use crate::output::{create_result_dir, scratch_dir};
 use crate::render::{Framing, Gif, Picture, View, framing_of};
 use crate::report::{RunFigures, StepsCsv, write_json};
+use crate::simulate::{RunStatus, simulate};
 
 /// The solver used when neither `--solver` nor the scene names one: the exact diagonal solve
 /// for `selection`, Jacobi-preconditioned CG for `centered` (any size, no factor in memory).
@@ -87,18 +88,6 @@ pub fn parse_formulation(text: &str) -> Result<FormulationSpec, String> {
     }
 }
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RunStatus {
-    /// Every step was done.
-    Completed,
-    /// A value became NaN or infinite; the run stopped at that step.
-    Diverged,
-    /// The solver failed; the run stopped.
-    Failed,
-}
-
 /// `summary.json`.
 #[derive(Debug, Serialize)]
 struct Summary<'a> {
@@ -117,7 +106,7 @@ struct Summary<'a> {
 }
 
 /// The solver as resolved from its spec: every parameter written out.
-#[derive(Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SolverInfo {
     /// The spec as given.
     pub spec: String,
@@ -231,19 +220,9 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
 
     // Each step runs in the pool; the outputs (CSV, frames, GIF) are written from this thread.
     pictures.record(&stepper)?;
-    let mut records: Vec<StepRecord> = Vec::with_capacity(steps);
-    let (mut status, mut message) = (RunStatus::Completed, None);
-    for _ in 0..steps {
-        let record = match pool.install(|| stepper.step(&mut solver)) {
-            Ok(r) => r,
-            Err(e) => {
-                status = RunStatus::Failed;
-                message = Some(format!("step {}: {e}", stepper.steps() + 1));
-                break;
-            }
-        };
-        csv.push(&record)?;
-        pictures.record(&stepper)?;
+    let outcome = simulate(&mut stepper, &mut solver, steps, &pool, |record, stepper| {
+        csv.push(record)?;
+        pictures.record(stepper)?;
         let line = format!(
             "{:.1} ms/step, {} outer it., density error {:.3}%",
             record.total_ms(),
@@ -257,20 +236,12 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         {
             eprintln!("  step {}/{steps}: {line}", record.step);
         }
-        if record.non_finite() {
-            status = RunStatus::Diverged;
-            message = Some(format!(
-                "NaN or infinite positions in step {} (outer iteration {}); the run stopped",
-                record.step, record.outer_iterations
-            ));
-            records.push(record);
-            break;
-        }
-        records.push(record);
-    }
+        Ok(())
+    })?;
     bar.finish_and_clear();
 
-    let figures = RunFigures::of(&records, args.warmup);
+    let (status, message) = (outcome.status, outcome.message);
+    let figures = RunFigures::of(&outcome.records, args.warmup);
     let summary = Summary {
         status,
         message: message.clone(),

@@ -114,7 +114,20 @@ struct Work {
     system: SystemBuffers,
 }
 
-/// A running simulation: the state, the fixed boundary and everything a step reuses.
+/// Work buffers are scratch that every step refills: a clone starts with empty ones and
+/// keeps only the last densities.
+impl Clone for Work {
+    fn clone(&self) -> Self {
+        Self {
+            density: self.density.clone(),
+            ..Self::default()
+        }
+    }
+}
+
+/// A running simulation: the state, the fixed boundary and everything a step reuses. A clone
+/// is a snapshot that continues exactly as the original would.
+#[derive(Clone)]
 pub struct Stepper {
     scheme: Scheme,
     kernel: CubicSpline,
@@ -218,8 +231,23 @@ impl Stepper {
         }
     }
 
+    /// Replaces the outer stop rule (e.g. `tau = 0` and `K_max = N` for exactly N passes).
+    pub fn set_stop(&mut self, stop: StopRule) {
+        self.scheme.stop = stop;
+    }
+
     /// Advances the simulation by one time step with `solver`.
     pub fn step(&mut self, solver: &mut Solver) -> Result<StepRecord, StepError> {
+        self.step_observed(solver, &mut |_, _| {})
+    }
+
+    /// [`Stepper::step`], calling `observe(k, D(k))` after each outer iteration `k = 1, 2, ...`
+    /// with the iterate as displacements from the step's start, in memory order.
+    pub fn step_observed(
+        &mut self,
+        solver: &mut Solver,
+        observe: &mut dyn FnMut(usize, &[Vec3]),
+    ) -> Result<StepRecord, StepError> {
         let h = self.next_h();
         let n = self.fluid.len();
         let [mut neighbour_t, mut local_t, mut global_t, mut other_t] = [StageTimer::default(); 4];
@@ -284,6 +312,7 @@ impl Stepper {
                 result
             });
             outer += 1;
+            observe(outer, &w.current);
             residual = displacement / self.scheme.spacing();
             if !finite {
                 status = StepStatus::NonFinite;

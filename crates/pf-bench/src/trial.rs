@@ -1,0 +1,97 @@
+//! One run of an experiment: a solver from a built world's start state, with an optional
+//! stop rule of its own, its `steps.csv` written as it goes and a progress bar on a terminal.
+
+use std::io::IsTerminal;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use pf_core::{Stepper, StopRule};
+use pf_scenes::World;
+
+use crate::report::{RunFigures, StepsCsv};
+use crate::run::SolverInfo;
+use crate::simulate::{Outcome, simulate};
+
+/// What a trial runs.
+pub struct TrialSpec<'a> {
+    /// The solver spec.
+    pub solver: &'a str,
+    /// The stop rule (default: the scene's).
+    pub stop: Option<StopRule>,
+    /// Steps to run.
+    pub steps: usize,
+    /// Steps left out of the timing figures.
+    pub warmup: usize,
+    /// Where to write its steps.csv (none: not written).
+    pub csv: Option<&'a Path>,
+    /// The progress bar's message.
+    pub label: &'a str,
+    /// No progress bar.
+    pub quiet: bool,
+}
+
+/// A finished trial.
+pub struct Trial {
+    /// The solver as resolved.
+    pub info: SolverInfo,
+    /// The stop rule used.
+    pub stop: StopRule,
+    /// The records and how it ended.
+    pub outcome: Outcome,
+    /// The records aggregated.
+    pub figures: RunFigures,
+    /// The final state.
+    pub stepper: Stepper,
+}
+
+fn bar(steps: usize, quiet: bool, label: &str) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(steps as u64);
+    bar.set_style(
+        ProgressStyle::with_template("  {bar:30} {pos}/{len} steps  {msg}  [{elapsed_precise}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(label.to_string());
+    bar
+}
+
+/// Runs `spec` from `world`'s start state in `pool`.
+pub fn trial(world: &World, spec: &TrialSpec, pool: &rayon::ThreadPool) -> Result<Trial> {
+    let (info, mut solver) = SolverInfo::build(spec.solver)?;
+    let mut world = world.clone();
+    if let Some(stop) = spec.stop {
+        world.scheme.stop = stop;
+    }
+    let stop = world.scheme.stop;
+    let mut stepper = pool.install(|| world.into_stepper());
+    let mut csv = match spec.csv {
+        Some(path) => {
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("{}: cannot create", dir.display()))?;
+            }
+            Some(StepsCsv::create(path)?)
+        }
+        None => None,
+    };
+    let progress = bar(spec.steps, spec.quiet, spec.label);
+    let outcome = simulate(&mut stepper, &mut solver, spec.steps, pool, |r, _| {
+        if let Some(csv) = csv.as_mut() {
+            csv.push(r)?;
+        }
+        progress.inc(1);
+        Ok(())
+    })?;
+    progress.finish_and_clear();
+    let figures = RunFigures::of(&outcome.records, spec.warmup);
+    Ok(Trial {
+        info,
+        stop,
+        outcome,
+        figures,
+        stepper,
+    })
+}
