@@ -81,9 +81,7 @@ pub fn compare_charts(report: &CompareReport) -> Vec<Chart> {
                             name: spec.clone(),
                             points: runs
                                 .iter()
-                                .map(|r| {
-                                    (r.figures.mean_ms_per_step, r.figures.density_error_mean)
-                                })
+                                .map(|r| (r.figures.mean_ms_per_step, r.figures.density_error_mean))
                                 .collect(),
                             line: true,
                         }
@@ -123,7 +121,10 @@ pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {
             stem: "sweep_ms".into(),
             title: format!("Mean time per step against rho: {what}"),
             x_label: "rho (spectral radius estimate)".into(),
-            y_label: format!("mean wall time per step (ms, {} threads)", report.metadata.threads),
+            y_label: format!(
+                "mean wall time per step (ms, {} threads)",
+                report.metadata.threads
+            ),
             body: Body::Series {
                 series: ms_series,
                 x_log: false,

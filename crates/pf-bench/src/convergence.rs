@@ -157,7 +157,10 @@ fn observed_step(
     stop: StopRule,
     pool: &rayon::ThreadPool,
     mut observe: impl FnMut(usize, &[Vec3], Duration) + Send,
-) -> Result<(SolverInfo, Result<pf_core::StepRecord, pf_core::step::StepError>)> {
+) -> Result<(
+    SolverInfo,
+    Result<pf_core::StepRecord, pf_core::step::StepError>,
+)> {
     let (info, mut solver) = SolverInfo::build(spec)?;
     let mut stepper = snapshot.clone();
     stepper.set_stop(stop);
@@ -183,7 +186,7 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
     for spec in &solvers {
         SolverInfo::build(spec).with_context(|| format!("--solvers '{spec}'"))?;
     }
-    if !(args.reference_tau >= 0.0) {
+    if args.reference_tau.is_nan() || args.reference_tau < 0.0 {
         bail!("--reference-tau: must be a number >= 0");
     }
     let reference = args
@@ -272,7 +275,11 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
             points.push(IteratePoint {
                 iteration: k,
                 elapsed_ms: t.as_secs_f64() * 1e3,
-                error_d: if error.is_finite() { error / d } else { f64::NAN },
+                error_d: if error.is_finite() {
+                    error / d
+                } else {
+                    f64::NAN
+                },
             });
         })?;
         let message = record.err().map(|e| e.to_string());
@@ -282,7 +289,9 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
                 "  {spec}: {} iterations, error {last:.3e} d after {:.1} ms{}",
                 points.len(),
                 points.last().map_or(0.0, |p| p.elapsed_ms),
-                message.as_ref().map_or(String::new(), |m| format!(" ({m})"))
+                message
+                    .as_ref()
+                    .map_or(String::new(), |m| format!(" ({m})"))
             );
         }
         curves.push(Curve {

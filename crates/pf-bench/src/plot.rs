@@ -104,7 +104,7 @@ pub fn write_chart(dir: &Path, chart: &Chart) -> Result<[PathBuf; 2]> {
     Ok([png, svg])
 }
 
-fn drawing_error<E: std::fmt::Debug>(e: DrawingAreaErrorKind<E>) -> anyhow::Error
+fn drawing_error<E>(e: DrawingAreaErrorKind<E>) -> anyhow::Error
 where
     E: std::error::Error + Send + Sync,
 {
@@ -164,11 +164,7 @@ fn padded(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
         };
         lo / 1.25..hi * 1.25
     } else {
-        let span = if hi > lo {
-            hi - lo
-        } else {
-            lo.abs().max(1.0)
-        };
+        let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
         lo - 0.06 * span..hi + 0.06 * span
     }
 }
@@ -182,7 +178,11 @@ fn short(v: f64) -> String {
     } else {
         let text = format!("{v:.4}");
         let text = text.trim_end_matches('0').trim_end_matches('.');
-        if text == "-0" { "0".into() } else { text.to_string() }
+        if text == "-0" {
+            "0".into()
+        } else {
+            text.to_string()
+        }
     }
 }
 
@@ -231,16 +231,10 @@ where
         } else {
             s.points.clone()
         };
-        ctx.draw_series(
-            markers
-                .into_iter()
-                .map(|p| Circle::new(p, 4, c.filled())),
-        )
-        .map_err(drawing_error)?
-        .label(&s.name)
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3))
-        });
+        ctx.draw_series(markers.into_iter().map(|p| Circle::new(p, 4, c.filled())))
+            .map_err(drawing_error)?
+            .label(&s.name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
     }
     if let Some(m) = mark {
         ctx.draw_series(std::iter::once(Cross::new(m.at, 9, BLACK.stroke_width(2))))
@@ -285,7 +279,9 @@ fn draw_bars<DB: DrawingBackend>(
     let label = |x: &f64| {
         let k = x.round();
         if (x - k).abs() < 1e-6 && k >= 0.0 {
-            bars.get(k as usize).map(|b| b.0.clone()).unwrap_or_default()
+            bars.get(k as usize)
+                .map(|b| b.0.clone())
+                .unwrap_or_default()
         } else {
             String::new()
         }

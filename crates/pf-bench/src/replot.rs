@@ -20,8 +20,8 @@ pub struct PlotArgs {
 }
 
 fn read_report<T: DeserializeOwned>(path: &Path) -> Result<T> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
     let de = &mut serde_json::Deserializer::from_str(&text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let inner = e.inner();
@@ -40,9 +40,13 @@ fn read_report<T: DeserializeOwned>(path: &Path) -> Result<T> {
 pub fn charts_in(dir: &Path) -> Result<Vec<Chart>> {
     let file = |name: &str| dir.join(name);
     if file("table.json").exists() {
-        Ok(compare_charts(&read_report::<CompareReport>(&file("table.json"))?))
+        Ok(compare_charts(&read_report::<CompareReport>(&file(
+            "table.json",
+        ))?))
     } else if file("sweep.json").exists() {
-        Ok(sweep_charts(&read_report::<SweepReport>(&file("sweep.json"))?))
+        Ok(sweep_charts(&read_report::<SweepReport>(&file(
+            "sweep.json",
+        ))?))
     } else if file("convergence.json").exists() {
         Ok(convergence_charts(&read_report::<ConvergenceReport>(
             &file("convergence.json"),

@@ -220,24 +220,30 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
 
     // Each step runs in the pool; the outputs (CSV, frames, GIF) are written from this thread.
     pictures.record(&stepper)?;
-    let outcome = simulate(&mut stepper, &mut solver, steps, &pool, |record, stepper| {
-        csv.push(record)?;
-        pictures.record(stepper)?;
-        let line = format!(
-            "{:.1} ms/step, {} outer it., density error {:.3}%",
-            record.total_ms(),
-            record.outer_iterations,
-            100.0 * record.density_error_mean
-        );
-        bar.set_message(line.clone());
-        bar.inc(1);
-        if let Some(every) = plain_every
-            && record.step % every == 0
-        {
-            eprintln!("  step {}/{steps}: {line}", record.step);
-        }
-        Ok(())
-    })?;
+    let outcome = simulate(
+        &mut stepper,
+        &mut solver,
+        steps,
+        &pool,
+        |record, stepper| {
+            csv.push(record)?;
+            pictures.record(stepper)?;
+            let line = format!(
+                "{:.1} ms/step, {} outer it., density error {:.3}%",
+                record.total_ms(),
+                record.outer_iterations,
+                100.0 * record.density_error_mean
+            );
+            bar.set_message(line.clone());
+            bar.inc(1);
+            if let Some(every) = plain_every
+                && record.step % every == 0
+            {
+                eprintln!("  step {}/{steps}: {line}", record.step);
+            }
+            Ok(())
+        },
+    )?;
     bar.finish_and_clear();
 
     let (status, message) = (outcome.status, outcome.message);

@@ -106,9 +106,7 @@ pub fn parse_grid(text: &str) -> Result<Grid, String> {
     if n > 10_000 {
         return Err(format!("'{text}' has {n} points; at most 10,000"));
     }
-    Ok(Grid(
-        (0..n).map(|k| from + step * k as f64).collect(),
-    ))
+    Ok(Grid((0..n).map(|k| from + step * k as f64).collect()))
 }
 
 /// `spec` with `rho=value` added to its accelerator part; an error if it has none or sets
@@ -117,7 +115,9 @@ pub fn with_rho(spec: &str, rho: f64) -> Result<String> {
     let resolved = pf_solvers::resolve(spec).context("--solver")?;
     let accelerated = resolved.accelerator.is_some() || resolved.backend.entry.name == "chebyshev";
     if !accelerated {
-        bail!("--solver '{spec}': not Chebyshev-accelerated (use chebyshev or <backend>+chebyshev)");
+        bail!(
+            "--solver '{spec}': not Chebyshev-accelerated (use chebyshev or <backend>+chebyshev)"
+        );
     }
     let last = spec.rsplit('+').next().unwrap_or(spec);
     if last.contains("rho=") {
@@ -145,14 +145,21 @@ pub fn argmin(costs: &[f64]) -> Option<usize> {
         .map(|(k, _)| k)
 }
 
-/// Golden-section search for the minimum of `cost` on `[lo, hi]` with `evaluations` calls;
-/// returns every `(x, cost)` evaluated and the best of them.
+/// The points a search evaluated, `(x, cost)`, in order, and the best of them.
+pub struct Search {
+    /// Every evaluation.
+    pub seen: Vec<(f64, f64)>,
+    /// The one with the smallest finite cost.
+    pub best: (f64, f64),
+}
+
+/// Golden-section search for the minimum of `cost` on `[lo, hi]` with `evaluations` calls.
 pub fn golden_section(
     lo: f64,
     hi: f64,
     evaluations: usize,
     mut cost: impl FnMut(f64) -> Result<f64>,
-) -> Result<(Vec<(f64, f64)>, (f64, f64))> {
+) -> Result<Search> {
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let (mut a, mut b) = (lo, hi);
     let mut seen = Vec::with_capacity(evaluations);
@@ -188,7 +195,7 @@ pub fn golden_section(
             key(p.1).total_cmp(&key(q.1))
         })
         .unwrap_or((f64::NAN, f64::NAN));
-    Ok((seen, best))
+    Ok(Search { seen, best })
 }
 
 /// One rho of a sweep.
@@ -276,7 +283,9 @@ pub fn write_sweep_reports(out: &std::path::Path, report: &SweepReport) -> Resul
             format!("{:e}", f.density_error_max),
         ])?;
     }
-    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("sweep.csv: {e}"))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("sweep.csv: {e}"))?;
     write_atomic(&out.join("sweep.csv"), &bytes)?;
     for chart in sweep_charts(report) {
         write_chart(out, &chart)?;
@@ -317,7 +326,10 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
     }
     let mut points = Vec::with_capacity(specs.len());
     for (k, (rho, spec)) in specs.iter().enumerate() {
-        let csv = out.join("runs").join(format!("rho-{rho:.4}")).join("steps.csv");
+        let csv = out
+            .join("runs")
+            .join(format!("rho-{rho:.4}"))
+            .join("steps.csv");
         let label = format!("rho = {rho:.4}");
         let t = trial(
             &world,
@@ -429,7 +441,11 @@ fn probe_ratios(world: &World, args: &TuneArgs, pool: &rayon::ThreadPool) -> Res
     pool.install(|| {
         t.stepper.step_observed(&mut solver, &mut |k, d| {
             if k > 1 {
-                let sq: f64 = d.iter().zip(&previous).map(|(a, b)| (a - b).norm_squared()).sum();
+                let sq: f64 = d
+                    .iter()
+                    .zip(&previous)
+                    .map(|(a, b)| (a - b).norm_squared())
+                    .sum();
                 norms.push(sq.sqrt());
             }
             previous.clear();
@@ -464,7 +480,7 @@ pub fn tune_rho(args: &TuneArgs) -> Result<()> {
     );
     let (lo, hi) = ((initial - 0.1).max(0.5), (initial + 0.05).min(0.995));
     let mut wall = 0.0;
-    let (seen, best) = golden_section(lo, hi, args.evaluations, |rho| {
+    let Search { seen, best } = golden_section(lo, hi, args.evaluations, |rho| {
         let spec = with_rho(&args.solver, rho)?;
         let label = format!("rho = {rho:.4}");
         let t = trial(
@@ -523,7 +539,10 @@ mod tests {
     #[test]
     fn sweep_finds_the_minimum_of_a_convex_cost() {
         let Grid(g) = parse_grid("0.80:0.99:0.01").unwrap();
-        let costs: Vec<f64> = g.iter().map(|r| 50.0 + 900.0 * (r - 0.93).powi(2)).collect();
+        let costs: Vec<f64> = g
+            .iter()
+            .map(|r| 50.0 + 900.0 * (r - 0.93).powi(2))
+            .collect();
         assert!((g[argmin(&costs).unwrap()] - 0.93).abs() < 1e-9);
         let mut with_nan = costs.clone();
         with_nan[13] = f64::NAN;
@@ -533,13 +552,17 @@ mod tests {
 
     #[test]
     fn golden_section_finds_the_minimum_of_a_convex_cost() {
-        let (seen, best) =
+        let Search { seen, best } =
             golden_section(0.8, 0.995, 20, |r| Ok((r - 0.925f64).powi(2))).unwrap();
         assert_eq!(seen.len(), 20);
         assert!((best.0 - 0.925).abs() < 1e-3, "{best:?}");
         // A failing region (NaN) pushes the search away.
-        let (_, best) = golden_section(0.8, 0.995, 20, |r| {
-            Ok(if r > 0.95 { f64::NAN } else { (r - 0.96f64).powi(2) })
+        let Search { best, .. } = golden_section(0.8, 0.995, 20, |r| {
+            Ok(if r > 0.95 {
+                f64::NAN
+            } else {
+                (r - 0.96f64).powi(2)
+            })
         })
         .unwrap();
         assert!(best.0 <= 0.95 && best.0 > 0.94, "{best:?}");

@@ -50,7 +50,12 @@ fn optional(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| format!("{v:e}"))
 }
 
-fn csv_row(report: &CompareReport, scene: &SceneResult, run: &RunResult, role: &str) -> Vec<String> {
+fn csv_row(
+    report: &CompareReport,
+    scene: &SceneResult,
+    run: &RunResult,
+    role: &str,
+) -> Vec<String> {
     let f = &run.figures;
     let m = &report.metadata;
     let fastest = scene

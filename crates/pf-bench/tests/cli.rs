@@ -196,3 +196,290 @@ fn frames_and_snapshots_show_the_fluid() {
     assert!(count(40..300) > 10_000, "no fluid on the left");
     assert_eq!(count(450..700), 0, "fluid where the box is empty");
 }
+
+/// Every PNG decodes to an image of nonzero size; every SVG is a whole SVG document.
+fn assert_plots(dir: &Path, stems: &[String]) {
+    for stem in stems {
+        let png = dir.join(format!("{stem}.png"));
+        let image = image::open(&png).unwrap_or_else(|e| panic!("{}: {e}", png.display()));
+        assert!(image.width() > 100 && image.height() > 100, "{stem}");
+        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{stem}.svg"
+        );
+        assert!(svg.contains("<text"), "{stem}.svg has no text");
+    }
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn compare_writes_tables_runs_and_plots_that_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cmp");
+    let steps = 6;
+    let o = pfbench(&[
+        "compare",
+        &scene("dam_break_small.json"),
+        "--solvers",
+        "jacobi-1,chebyshev:rho=0.9,S=1",
+        "--steps",
+        &steps.to_string(),
+        "--warmup",
+        "1",
+        "--tau",
+        "1e-2,1e-3",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json(&out.join("table.json"));
+    assert_eq!(report["metadata"]["threads"], 2);
+    let scene_r = &report["scenes"][0];
+    assert_eq!(scene_r["name"], "dam_break_small");
+    assert_eq!(scene_r["fluid_particles"], 5000);
+    assert_eq!(scene_r["reference"]["solver"]["spec"], "diagonal");
+    assert!((scene_r["reference"]["tau"].as_f64().unwrap() - 1e-5).abs() < 1e-18);
+    let runs = scene_r["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+
+    // Every run's steps.csv has a row per step; the table's runs are in runs/<scene>/<solver>/.
+    for run in runs.iter().chain([&scene_r["reference"]]) {
+        let path = out.join(run["steps_csv"].as_str().unwrap());
+        let rows = csv::Reader::from_path(&path).unwrap().records().count();
+        assert_eq!(rows, steps, "{}", path.display());
+    }
+    for solver in ["jacobi-1", "chebyshev_rho=0.9_S=1"] {
+        assert!(
+            out.join("runs/dam_break_small")
+                .join(solver)
+                .join("steps.csv")
+                .exists(),
+            "{solver}"
+        );
+    }
+
+    // table.csv and table.json agree, row for row.
+    let mut csv = csv::Reader::from_path(out.join("table.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 5);
+    for (row, run) in rows[1..].iter().zip(runs) {
+        assert_eq!(&row[col("solver")], run["solver"]["spec"].as_str().unwrap());
+        let tau: f64 = row[col("tau")].parse().unwrap();
+        assert_eq!(tau, run["tau"].as_f64().unwrap());
+        let f = &run["figures"];
+        for (column, key) in [
+            ("mean_ms_per_step", "mean_ms_per_step"),
+            ("outer_iterations_per_step", "outer_iterations_per_step"),
+            ("density_error_mean", "density_error_mean"),
+        ] {
+            let a: f64 = row[col(column)].parse().unwrap();
+            let b = f[key].as_f64().unwrap();
+            assert!(
+                (a - b).abs() <= 1e-4 * b.abs().max(1.0),
+                "{column}: {a} vs {b}"
+            );
+        }
+        let free = run["artifacts"].as_array().unwrap().is_empty();
+        assert_eq!(&row[col("artifact_free")], free.to_string());
+        let deviation: f64 = row[col("final_deviation_d")].parse().unwrap();
+        assert!((deviation - run["final_deviation_d"].as_f64().unwrap()).abs() < 1e-12);
+    }
+
+    // Bold is the fastest artifact-free entry at the table's tau.
+    let table_runs: Vec<&serde_json::Value> = runs.iter().filter(|r| r["tau"] == 1e-2).collect();
+    let fastest = table_runs
+        .iter()
+        .filter(|r| r["artifacts"].as_array().unwrap().is_empty())
+        .min_by(|a, b| {
+            let ms = |r: &serde_json::Value| r["figures"]["mean_ms_per_step"].as_f64().unwrap();
+            ms(a).total_cmp(&ms(b))
+        });
+    let md = std::fs::read_to_string(out.join("table.md")).unwrap();
+    let bold: Vec<&str> = md.lines().filter(|l| l.contains("**")).collect();
+    match fastest {
+        Some(f) => {
+            assert_eq!(bold.len(), 1, "{md}");
+            let spec = f["solver"]["spec"].as_str().unwrap();
+            let ms = f["figures"]["mean_ms_per_step"].as_f64().unwrap();
+            assert!(bold[0].starts_with(&format!("| {spec} |")), "{md}");
+            assert!(bold[0].contains(&format!("**{ms:.1} ms**")), "{md}");
+        }
+        None => assert!(bold.is_empty(), "{md}"),
+    }
+    assert!(md.contains("artifact-free"), "the footer states the bounds");
+    let csv_fastest: Vec<&csv::StringRecord> = rows
+        .iter()
+        .filter(|r| &r[col("fastest_artifact_free")] == "true")
+        .collect();
+    assert_eq!(csv_fastest.len(), usize::from(fastest.is_some()));
+
+    let stems: Vec<String> = ["ms_per_step", "outer_iterations", "error_vs_time"]
+        .iter()
+        .map(|s| format!("{s}-dam_break_small"))
+        .collect();
+    assert_plots(&out, &stems);
+
+    // `pfbench plot` redraws the same files from table.json.
+    let before: Vec<Vec<u8>> = stems
+        .iter()
+        .flat_map(|s| [format!("{s}.png"), format!("{s}.svg")])
+        .map(|f| {
+            let bytes = std::fs::read(out.join(&f)).unwrap();
+            std::fs::remove_file(out.join(&f)).unwrap();
+            bytes
+        })
+        .collect();
+    let o = pfbench(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let after: Vec<Vec<u8>> = stems
+        .iter()
+        .flat_map(|s| [format!("{s}.png"), format!("{s}.svg")])
+        .map(|f| std::fs::read(out.join(&f)).unwrap())
+        .collect();
+    assert!(before == after, "pfbench plot drew different files");
+}
+
+#[test]
+fn sweep_rho_reports_the_fastest_rho_it_ran() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let o = pfbench(&[
+        "sweep-rho",
+        &scene("dam_break_small.json"),
+        "--rho",
+        "0.85:0.95:0.05",
+        "--steps",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json(&out.join("sweep.json"));
+    let points = report["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let ms: Vec<f64> = csv::Reader::from_path(out.join("sweep.csv"))
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap()[3].parse().unwrap())
+        .collect();
+    let best = (0..3).min_by(|&a, &b| ms[a].total_cmp(&ms[b])).unwrap();
+    let best_rho = report["best"]["rho"].as_f64().unwrap();
+    assert!((best_rho - [0.85, 0.9, 0.95][best]).abs() < 1e-9);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains(&format!("best rho = {best_rho:.4}")),
+        "{stdout}"
+    );
+    let stems = ["sweep_ms".to_string(), "sweep_iterations".to_string()];
+    assert_plots(&out, &stems);
+    std::fs::remove_file(out.join("sweep_ms.png")).unwrap();
+    let o = pfbench(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_plots(&out, &stems);
+}
+
+#[test]
+fn convergence_logs_every_iteration_against_the_fixed_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("conv");
+    let o = pfbench(&[
+        "convergence",
+        &scene("dam_break_small.json"),
+        "--step",
+        "40",
+        "--iterations",
+        "5",
+        "--solvers",
+        "jacobi-1,diagonal",
+        "--reference-iterations",
+        "300",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<csv::StringRecord> = csv::Reader::from_path(out.join("convergence.csv"))
+        .unwrap()
+        .records()
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(rows.len(), 10);
+    let column = |k: usize, solver: &str| -> Vec<f64> {
+        rows.iter()
+            .filter(|r| &r[0] == solver)
+            .map(|r| r[k].parse().unwrap())
+            .collect()
+    };
+    // jacobi-1 and the diagonal solve are the same exact solve in selection: the same errors
+    // up to rounding.
+    for (a, b) in column(3, "jacobi-1").iter().zip(column(3, "diagonal")) {
+        assert!((a - b).abs() <= 1e-9 * b.abs(), "{a} vs {b}");
+    }
+    let times = column(2, "jacobi-1");
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+    let errors = column(3, "jacobi-1");
+    assert!(errors.iter().all(|e| e.is_finite() && *e >= 0.0));
+    assert!(
+        errors[4] < errors[0],
+        "the iterates approach the fixed point: {errors:?}"
+    );
+    let report = json(&out.join("convergence.json"));
+    assert_eq!(report["reference"]["solver"], "diagonal");
+    assert_plots(
+        &out,
+        &[
+            "convergence".to_string(),
+            "convergence_iterations".to_string(),
+        ],
+    );
+}
+
+#[test]
+fn experiment_commands_reject_bad_options_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let out = out.to_str().unwrap();
+    let small = scene("dam_break_small.json");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["compare", "--solvers", "cg,nope", "--out", out],
+            "--solvers 'nope'",
+        ),
+        (
+            vec!["compare", "--tau", "1e-3,0", "--out", out],
+            "not a positive number",
+        ),
+        (
+            vec!["sweep-rho", &small, "--rho", "0.9:1.0:0.05", "--out", out],
+            "outside (0, 1)",
+        ),
+        (
+            vec!["sweep-rho", &small, "--solver", "cg", "--out", out],
+            "not Chebyshev-accelerated",
+        ),
+        (vec!["plot", out], "no table.json"),
+        (
+            vec!["convergence", "/no/such.json", "--step", "1", "--out", out],
+            "/no/such.json: cannot read",
+        ),
+    ];
+    for (args, expected) in cases {
+        let o = pfbench(&args);
+        assert!(!o.status.success(), "{args:?} should fail");
+        let e = stderr(&o);
+        assert!(e.contains(expected), "{args:?}: {e}");
+        let first = e.lines().next().unwrap_or_default();
+        assert!(first.starts_with("error: ") && first.contains(expected), "{e}");
+        assert!(!e.contains("panicked"), "{e}");
+    }
+}
