@@ -1,11 +1,15 @@
 //! The charts of each experiment, built from its report alone (so `pfbench plot` redraws
 //! them from the JSON): a comparison's ms per step, outer iterations over time and error
-//! against run time; a rho sweep's cost curves; a convergence study's error curves.
+//! against run time; a rho sweep's cost curves; a convergence study's error curves; a
+//! stability suite's heat maps.
 
 use crate::compare::CompareReport;
 use crate::convergence::ConvergenceReport;
 use crate::output::path_safe;
+use plotters::style::RGBColor;
+
 use crate::plot::{Body, Chart, Mark, Series};
+use crate::stability::{StabilityReport, Verdict, find};
 use crate::sweep::SweepReport;
 
 /// Per scene: mean ms per step per solver (bars), outer iterations per step over simulated
@@ -110,8 +114,25 @@ pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {
         points: report.points.iter().map(|p| (p.rho, f(p))).collect(),
         line: true,
     };
-    let ms_series = vec![curve(&|p| p.figures.mean_ms_per_step, "")];
-    let it_series = vec![curve(&|p| p.figures.outer_iterations_per_step, "")];
+    let mut ms_series = vec![curve(&|p| p.figures.mean_ms_per_step, "fixed rho")];
+    let mut it_series = vec![curve(&|p| p.figures.outer_iterations_per_step, "fixed rho")];
+    // rho = auto is one run: a level line across the sweep, named with its mean estimate.
+    if let Some(auto) = &report.auto {
+        let (lo, hi) = report
+            .points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.rho), hi.max(p.rho))
+            });
+        let name = format!("rho = auto (mean estimate {:.3})", auto.rho);
+        let level = |v: f64| Series {
+            name: name.clone(),
+            points: vec![(lo, v), (hi, v)],
+            line: true,
+        };
+        ms_series.push(level(auto.figures.mean_ms_per_step));
+        it_series.push(level(auto.figures.outer_iterations_per_step));
+    }
     let mark = report.best.as_ref().map(|b| Mark {
         at: (b.rho, b.mean_ms_per_step),
         label: format!("  min at rho = {:.3}: {:.1} ms", b.rho, b.mean_ms_per_step),
@@ -197,4 +218,86 @@ pub fn convergence_charts(report: &ConvergenceReport) -> Vec<Chart> {
             },
         },
     ]
+}
+
+/// The colour of a verdict in the heat maps.
+fn verdict_colour(v: Verdict) -> RGBColor {
+    match v {
+        Verdict::Stable => RGBColor(120, 200, 120),
+        Verdict::Degraded => RGBColor(240, 190, 70),
+        Verdict::Diverged => RGBColor(220, 80, 70),
+        Verdict::Failed => RGBColor(170, 170, 170),
+    }
+}
+
+/// The suite's heat maps: case and formulation against solver; the Chebyshev grid against
+/// formulation.
+pub fn stability_charts(report: &StabilityReport) -> Vec<Chart> {
+    let legend: Vec<(String, RGBColor)> = Verdict::ALL
+        .iter()
+        .map(|&v| (v.name().to_string(), verdict_colour(v)))
+        .collect();
+    let index = |r: Option<&crate::stability::StabilityResult>| {
+        r.and_then(|r| Verdict::ALL.iter().position(|&v| v == r.verdict))
+    };
+    let mut rows = Vec::new();
+    let mut cells = Vec::new();
+    for case in &report.cases {
+        for f in &report.formulations {
+            rows.push(format!("{} ({f})", case.name));
+            cells.push(
+                report
+                    .solvers
+                    .iter()
+                    .map(|s| index(find(&report.results, &case.name, f, s)))
+                    .collect(),
+            );
+        }
+    }
+    let mut charts = vec![Chart {
+        stem: "stability".into(),
+        title: format!(
+            "Stability: case x solver ({} threads)",
+            report.metadata.threads
+        ),
+        x_label: String::new(),
+        y_label: String::new(),
+        body: Body::Matrix {
+            rows,
+            columns: report.solvers.clone(),
+            cells,
+            legend: legend.clone(),
+        },
+    }];
+    if !report.grid.is_empty() {
+        let specs: Vec<String> = crate::stability::grid_specs()
+            .into_iter()
+            .filter(|s| report.grid.iter().any(|r| &r.solver == s))
+            .collect();
+        charts.push(Chart {
+            stem: "stability_chebyshev".into(),
+            title: "Stability: Chebyshev parameters on the base case".into(),
+            x_label: String::new(),
+            y_label: String::new(),
+            body: Body::Matrix {
+                cells: specs
+                    .iter()
+                    .map(|s| {
+                        report
+                            .formulations
+                            .iter()
+                            .map(|f| index(find(&report.grid, "base", f, s)))
+                            .collect()
+                    })
+                    .collect(),
+                rows: specs
+                    .iter()
+                    .map(|s| s.trim_start_matches("chebyshev:").to_string())
+                    .collect(),
+                columns: report.formulations.clone(),
+                legend,
+            },
+        });
+    }
+    charts
 }

@@ -16,7 +16,7 @@ use crate::output::{create_result_dir, path_safe, scratch_dir};
 use crate::plot::write_chart;
 use crate::report::{RunFigures, write_json};
 use crate::run::{SolverInfo, at_least_one, default_solver, parse_formulation, thread_pool};
-use crate::simulate::RunStatus;
+use crate::simulate::{RunStatus, interrupted};
 use crate::table::{write_table_csv, write_table_md};
 use crate::trial::{TrialSpec, trial};
 
@@ -327,6 +327,9 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
                     &mut counter,
                 )?;
                 runs.push(judge(done, reference.positions.as_deref(), &world, &bounds));
+                if interrupted() {
+                    break;
+                }
             }
         }
         let fluid_particles = world.fluid.len();
@@ -341,6 +344,10 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
             runs,
             scene: scene.resolved(),
         });
+        if interrupted() {
+            eprintln!("interrupted: writing the reports of the runs done");
+            break;
+        }
     }
 
     let report = CompareReport {

@@ -15,6 +15,7 @@ mod run;
 mod simulate;
 mod snapshot;
 mod solvers;
+mod stability;
 mod sweep;
 mod table;
 mod trial;
@@ -43,7 +44,9 @@ enum Command {
     TuneRho(sweep::TuneArgs),
     /// Error against run time inside one time step, per solver (Wang 2015's plots).
     Convergence(convergence::ConvergenceArgs),
-    /// Redraw the plots of a compare, sweep-rho or convergence directory from its JSON.
+    /// Every solver through the stability suite: a verdict per case, tables and heat maps.
+    Stability(stability::StabilityArgs),
+    /// Redraw the plots of a compare, sweep-rho, convergence or stability directory.
     Plot(replot::PlotArgs),
     /// List the solvers, their parameters and defaults.
     Solvers,
@@ -53,15 +56,24 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let done = |r: anyhow::Result<()>| r.map(|()| ExitCode::SUCCESS);
+    simulate::catch_interrupt();
+    // Ctrl-C ends an experiment after its current step, with its reports written; exit 130.
+    let done = |r: anyhow::Result<()>| {
+        r.map(|()| match simulate::interrupted() {
+            true => ExitCode::from(130),
+            false => ExitCode::SUCCESS,
+        })
+    };
     let result = match &cli.command {
         Command::Compare(args) => done(compare::compare(args)),
         Command::SweepRho(args) => done(sweep::sweep_rho(args)),
         Command::TuneRho(args) => done(sweep::tune_rho(args)),
         Command::Convergence(args) => done(convergence::convergence(args)),
         Command::Plot(args) => done(replot::plot(args)),
+        Command::Stability(args) => done(stability::stability(args)),
         Command::Run(args) => run::run(args).map(|status| match status {
             simulate::RunStatus::Completed => ExitCode::SUCCESS,
+            simulate::RunStatus::Interrupted => ExitCode::from(130),
             _ => ExitCode::from(2),
         }),
         Command::Snapshot(args) => done(snapshot::snapshot(args)),

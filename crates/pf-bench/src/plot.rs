@@ -52,6 +52,17 @@ pub enum Body {
     },
     /// One labelled bar per entry, its value written above it.
     Bars(Vec<(String, f64)>),
+    /// A table of coloured cells (a heat map of categories), with a legend.
+    Matrix {
+        /// Row labels.
+        rows: Vec<String>,
+        /// Column labels.
+        columns: Vec<String>,
+        /// `cells[row][column]`: an index into `legend`, none for an empty cell.
+        cells: Vec<Vec<Option<usize>>>,
+        /// The categories: name and colour.
+        legend: Vec<(String, RGBColor)>,
+    },
 }
 
 /// A chart: the file stem it is written to, its title, axis labels (with units) and body.
@@ -89,14 +100,18 @@ fn colour(k: usize) -> RGBColor {
 pub fn write_chart(dir: &Path, chart: &Chart) -> Result<[PathBuf; 2]> {
     let png = dir.join(format!("{}.png", chart.stem));
     let svg = dir.join(format!("{}.svg", chart.stem));
+    let size = match &chart.body {
+        Body::Matrix { rows, columns, .. } => matrix_size(rows.len(), columns.len()),
+        _ => CHART_SIZE,
+    };
     {
-        let root = BitMapBackend::new(&png, CHART_SIZE).into_drawing_area();
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
         draw_chart(&root, chart)?;
         root.present()
             .map_err(|e| anyhow!("{}: cannot write: {e}", png.display()))?;
     }
     {
-        let root = SVGBackend::new(&svg, CHART_SIZE).into_drawing_area();
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
         draw_chart(&root, chart)?;
         root.present()
             .map_err(|e| anyhow!("{}: cannot write: {e}", svg.display()))?;
@@ -117,6 +132,12 @@ pub fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Cha
     area.fill(&WHITE).map_err(drawing_error)?;
     match &chart.body {
         Body::Bars(bars) => draw_bars(area, chart, bars),
+        Body::Matrix {
+            rows,
+            columns,
+            cells,
+            legend,
+        } => draw_matrix(area, chart, rows, columns, cells, legend),
         Body::Series {
             series,
             x_log,
@@ -313,6 +334,60 @@ fn draw_bars<DB: DrawingBackend>(
             ("sans-serif", 15).into_font().color(&BLACK),
         )))
         .map_err(drawing_error)?;
+    }
+    Ok(())
+}
+
+/// The size of a matrix chart: wide enough for its columns, tall enough for its rows.
+pub fn matrix_size(rows: usize, columns: usize) -> (u32, u32) {
+    let w = 300 + 110 * columns as u32;
+    let h = 150 + 24 * rows as u32;
+    (w.max(CHART_SIZE.0), h.max(400))
+}
+
+fn draw_matrix<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+    rows: &[String],
+    columns: &[String],
+    cells: &[Vec<Option<usize>>],
+    legend: &[(String, RGBColor)],
+) -> Result<()> {
+    let font = |size: u32| ("sans-serif", size).into_font().color(&BLACK);
+    area.draw(&Text::new(chart.title.clone(), (16, 10), font(22)))
+        .map_err(drawing_error)?;
+    let (left, top, cw, ch) = (280i32, 80i32, 110i32, 24i32);
+    for (c, name) in columns.iter().enumerate() {
+        let x = left + c as i32 * cw + 4;
+        area.draw(&Text::new(name.clone(), (x, top - 22), font(14)))
+            .map_err(drawing_error)?;
+    }
+    for (r, name) in rows.iter().enumerate() {
+        let y = top + r as i32 * ch;
+        area.draw(&Text::new(name.clone(), (10, y + 5), font(14)))
+            .map_err(drawing_error)?;
+        for (c, cell) in cells.get(r).into_iter().flatten().enumerate() {
+            let x = left + c as i32 * cw;
+            let colour = cell.and_then(|k| legend.get(k)).map_or(WHITE, |l| l.1);
+            area.draw(&Rectangle::new(
+                [(x + 1, y + 1), (x + cw - 1, y + ch - 1)],
+                colour.filled(),
+            ))
+            .map_err(drawing_error)?;
+            if let Some((label, _)) = cell.and_then(|k| legend.get(k)) {
+                area.draw(&Text::new(label.clone(), (x + 6, y + 5), font(13)))
+                    .map_err(drawing_error)?;
+            }
+        }
+    }
+    let y = top + rows.len() as i32 * ch + 14;
+    let mut x = 10;
+    for (name, colour) in legend {
+        area.draw(&Rectangle::new([(x, y), (x + 18, y + 14)], colour.filled()))
+            .map_err(drawing_error)?;
+        area.draw(&Text::new(name.clone(), (x + 24, y), font(14)))
+            .map_err(drawing_error)?;
+        x += 40 + 9 * name.len() as i32;
     }
     Ok(())
 }

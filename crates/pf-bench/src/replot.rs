@@ -1,21 +1,22 @@
-//! `pfbench plot DIR`: redraws every plot of a compare, sweep-rho or convergence directory
-//! from its JSON report, without rerunning anything.
+//! `pfbench plot DIR`: redraws every plot of a compare, sweep-rho, convergence or stability
+//! directory from its JSON report, without rerunning anything.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use serde::de::DeserializeOwned;
 
-use crate::charts::{compare_charts, convergence_charts, sweep_charts};
+use crate::charts::{compare_charts, convergence_charts, stability_charts, sweep_charts};
 use crate::compare::CompareReport;
 use crate::convergence::ConvergenceReport;
 use crate::plot::{Chart, write_chart};
+use crate::stability::StabilityReport;
 use crate::sweep::SweepReport;
 
 /// Options of `pfbench plot`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct PlotArgs {
-    /// A directory written by `compare`, `sweep-rho` or `convergence`.
+    /// A directory written by `compare`, `sweep-rho`, `convergence` or `stability`.
     pub dir: PathBuf,
 }
 
@@ -51,9 +52,13 @@ pub fn charts_in(dir: &Path) -> Result<Vec<Chart>> {
         Ok(convergence_charts(&read_report::<ConvergenceReport>(
             &file("convergence.json"),
         )?))
+    } else if file("stability.json").exists() {
+        Ok(stability_charts(&read_report::<StabilityReport>(&file(
+            "stability.json",
+        ))?))
     } else {
         bail!(
-            "{}: no table.json, sweep.json or convergence.json (not a compare, sweep-rho or convergence directory)",
+            "{}: no table.json, sweep.json, convergence.json or stability.json (not a compare, sweep-rho, convergence or stability directory)",
             dir.display()
         )
     }

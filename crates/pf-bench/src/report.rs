@@ -22,6 +22,9 @@ pub const STEP_COLUMNS: &[&str] = &[
     "outer_iterations",
     "inner_iterations",
     "restarts",
+    "safeguards",
+    "failed_iteration",
+    "rho",
     "stop_residual_d",
     "status",
     "density_error_mean",
@@ -37,6 +40,7 @@ pub fn status_name(s: StepStatus) -> &'static str {
         StepStatus::Converged => "converged",
         StepStatus::MaxIterations => "max_iterations",
         StepStatus::NonFinite => "non_finite",
+        StepStatus::Diverged => "diverged",
     }
 }
 
@@ -76,6 +80,9 @@ impl StepsCsv {
             r.outer_iterations.to_string(),
             r.inner_iterations.to_string(),
             r.restarts.to_string(),
+            r.safeguards.to_string(),
+            r.failed_iteration.map_or(String::new(), |k| k.to_string()),
+            r.rho.map_or(String::new(), |v| format!("{v:.6}")),
             format!("{:e}", r.stop_residual),
             status_name(r.status).to_string(),
             format!("{:e}", r.density_error_mean),
@@ -125,6 +132,14 @@ pub struct RunFigures {
     pub steps_at_max_iterations: usize,
     /// Accelerator restarts (omega back to 1), all steps.
     pub restarts: usize,
+    /// Divergence safeguard events, all steps.
+    pub safeguards: usize,
+    /// Mean, min and max of the accelerator's per-step rho (none without accelerator).
+    pub rho_mean: Option<f64>,
+    /// Smallest per-step rho.
+    pub rho_min: Option<f64>,
+    /// Largest per-step rho.
+    pub rho_max: Option<f64>,
     /// Mean over steps of the mean density error.
     pub density_error_mean: f64,
     /// Max over steps of the max density error.
@@ -139,6 +154,8 @@ pub struct RunFigures {
     pub first_escape_step: Option<usize>,
     /// First step with a NaN or infinite value.
     pub first_non_finite_step: Option<usize>,
+    /// First step that diverged (a non-finite value or a blown-up outer iteration).
+    pub first_diverged_step: Option<usize>,
 }
 
 fn mean(v: impl Iterator<Item = f64>) -> f64 {
@@ -168,6 +185,7 @@ impl RunFigures {
         let timed = &records[warmup..];
         let timed_sim: f64 = timed.iter().map(|r| r.h).sum();
         let timed_ms: f64 = timed.iter().map(|r| r.total_ms()).sum();
+        let rhos: Vec<f64> = records.iter().filter_map(|r| r.rho).collect();
         Self {
             steps: records.len(),
             warmup_steps: warmup,
@@ -186,6 +204,10 @@ impl RunFigures {
                 .filter(|r| r.status == StepStatus::MaxIterations)
                 .count(),
             restarts: records.iter().map(|r| r.restarts).sum(),
+            safeguards: records.iter().map(|r| r.safeguards).sum(),
+            rho_mean: rhos.first().map(|_| mean(rhos.iter().copied())),
+            rho_min: rhos.iter().copied().reduce(f64::min),
+            rho_max: rhos.iter().copied().reduce(f64::max),
             density_error_mean: mean(records.iter().map(|r| r.density_error_mean)),
             density_error_max: records
                 .iter()
@@ -199,6 +221,7 @@ impl RunFigures {
             max_escaped: records.iter().map(|r| r.escaped).max().unwrap_or(0),
             first_escape_step: records.iter().find(|r| r.escaped > 0).map(|r| r.step),
             first_non_finite_step: records.iter().find(|r| r.non_finite()).map(|r| r.step),
+            first_diverged_step: records.iter().find(|r| r.diverged()).map(|r| r.step),
         }
     }
 }

@@ -1,9 +1,11 @@
 //! The step loop every command shares: a stepper advanced with a solver for a number of
-//! steps inside a thread pool, stopping at a solver failure or a non-finite state, each
+//! steps inside a thread pool, stopping at a solver failure, a diverged step or Ctrl-C, each
 //! record handed to the caller as it comes.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use anyhow::Result;
-use pf_core::{Solver, StepRecord, Stepper};
+use pf_core::{Solver, StepRecord, StepStatus, Stepper};
 use serde::{Deserialize, Serialize};
 
 /// How a run ended.
@@ -16,6 +18,39 @@ pub enum RunStatus {
     Diverged,
     /// The solver failed; the run stopped.
     Failed,
+    /// Ctrl-C (SIGINT) stopped the run after the steps done.
+    Interrupted,
+}
+
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Makes Ctrl-C (SIGINT) end the current run after its step instead of killing the process.
+pub fn catch_interrupt() {
+    // Without a handler (e.g. one already set) Ctrl-C still ends the process, only abruptly.
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+}
+
+/// Whether Ctrl-C was pressed.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// Why a diverged step ended the run.
+fn divergence_message(r: &StepRecord) -> String {
+    let at = r
+        .failed_iteration
+        .map_or(String::new(), |k| format!(" from outer iteration {k}"));
+    match r.status {
+        StepStatus::Diverged => format!(
+            "the outer iteration blew up in step {}{at}: its displacement grew for {} iterations in a row, also without acceleration; the run stopped",
+            r.step,
+            pf_core::step::GROWTH_LIMIT
+        ),
+        _ => format!(
+            "NaN or infinite positions in step {}{at}; the run stopped",
+            r.step
+        ),
+    }
 }
 
 /// The records of a run and how it ended.
@@ -39,6 +74,16 @@ pub fn simulate(
 ) -> Result<Outcome> {
     let mut records = Vec::with_capacity(steps);
     for _ in 0..steps {
+        if interrupted() {
+            return Ok(Outcome {
+                message: Some(format!(
+                    "interrupted (Ctrl-C) after {} of {steps} steps",
+                    records.len()
+                )),
+                records,
+                status: RunStatus::Interrupted,
+            });
+        }
         let record = match pool.install(|| stepper.step(solver)) {
             Ok(r) => r,
             Err(e) => {
@@ -50,12 +95,7 @@ pub fn simulate(
             }
         };
         after_step(&record, stepper)?;
-        let diverged = record.non_finite().then(|| {
-            format!(
-                "NaN or infinite positions in step {} (outer iteration {}); the run stopped",
-                record.step, record.outer_iterations
-            )
-        });
+        let diverged = record.diverged().then(|| divergence_message(&record));
         records.push(record);
         if diverged.is_some() {
             return Ok(Outcome {

@@ -16,7 +16,7 @@ use crate::output::{create_result_dir, scratch_dir, write_atomic};
 use crate::plot::write_chart;
 use crate::report::{RunFigures, write_json};
 use crate::run::{SolverInfo, at_least_one, thread_pool};
-use crate::simulate::RunStatus;
+use crate::simulate::{RunStatus, interrupted};
 use crate::trial::{TrialSpec, trial};
 
 /// Options of `pfbench sweep-rho`.
@@ -112,6 +112,11 @@ pub fn parse_grid(text: &str) -> Result<Grid, String> {
 /// `spec` with `rho=value` added to its accelerator part; an error if it has none or sets
 /// rho already.
 pub fn with_rho(spec: &str, rho: f64) -> Result<String> {
+    with_rho_text(spec, &rho.to_string())
+}
+
+/// [`with_rho`] with the value as written (`auto` or a number).
+pub fn with_rho_text(spec: &str, rho: &str) -> Result<String> {
     let resolved = pf_solvers::resolve(spec).context("--solver")?;
     let accelerated = resolved.accelerator.is_some() || resolved.backend.entry.name == "chebyshev";
     if !accelerated {
@@ -124,7 +129,9 @@ pub fn with_rho(spec: &str, rho: f64) -> Result<String> {
         bail!("--solver '{spec}': rho is what is searched; leave it out of the spec");
     }
     let sep = if last.contains(':') { ',' } else { ':' };
-    Ok(format!("{spec}{sep}rho={rho}"))
+    let out = format!("{spec}{sep}rho={rho}");
+    pf_solvers::resolve(&out).context("--solver")?;
+    Ok(out)
 }
 
 /// The unaccelerated solver under a Chebyshev spec (`chebyshev` runs `jacobi-1`).
@@ -245,6 +252,8 @@ pub struct SweepReport {
     pub points: Vec<SweepPoint>,
     /// The completed run with the smallest mean ms per step.
     pub best: Option<SweepBest>,
+    /// The same solver with `rho=auto` (the online estimate), for comparison.
+    pub auto: Option<SweepPoint>,
     /// The scene as run.
     pub scene: Scene,
 }
@@ -268,10 +277,16 @@ pub fn write_sweep_reports(out: &std::path::Path, report: &SweepReport) -> Resul
     write_json(&out.join("sweep.json"), report)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(SWEEP_COLUMNS)?;
-    for p in &report.points {
+    let auto = report.auto.iter().map(|p| ("auto".to_string(), p));
+    for (rho, p) in report
+        .points
+        .iter()
+        .map(|p| (p.rho.to_string(), p))
+        .chain(auto)
+    {
         let f = &p.figures;
         w.write_record([
-            format!("{}", p.rho),
+            rho,
             p.spec.clone(),
             format!("{:?}", p.status).to_lowercase(),
             format!("{:.4}", f.mean_ms_per_step),
@@ -361,7 +376,37 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
             message: t.outcome.message,
             figures: t.figures,
         });
+        if interrupted() {
+            eprintln!("interrupted: writing the reports of the runs done");
+            break;
+        }
     }
+    let auto = if interrupted() {
+        None
+    } else {
+        let spec = with_rho_text(&args.solver, "auto")?;
+        let csv = out.join("runs").join("rho-auto").join("steps.csv");
+        let t = trial(
+            &world,
+            &TrialSpec {
+                solver: &spec,
+                stop: None,
+                steps: args.steps,
+                warmup: args.warmup,
+                csv: Some(&csv),
+                label: "rho = auto",
+                quiet: args.quiet,
+            },
+            &pool,
+        )?;
+        Some(SweepPoint {
+            rho: t.figures.rho_mean.unwrap_or(f64::NAN),
+            spec: t.info.spec,
+            status: t.outcome.status,
+            message: t.outcome.message,
+            figures: t.figures,
+        })
+    };
     let costs: Vec<f64> = points
         .iter()
         .map(|p| match p.status {
@@ -384,6 +429,7 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
         warmup: args.warmup,
         points,
         best,
+        auto,
         scene: scene.resolved(),
     };
     write_sweep_reports(&out, &report)?;
@@ -400,6 +446,18 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
             b.rho, b.mean_ms_per_step, b.outer_iterations_per_step
         ),
         None => println!("no run completed; no best rho"),
+    }
+    if let Some(a) = &report.auto {
+        let f = &a.figures;
+        println!(
+            "rho = auto: {:.2} ms per step, {:.2} outer iterations per step ({:?}); estimates mean {:.4}, from {:.4} to {:.4}",
+            f.mean_ms_per_step,
+            f.outer_iterations_per_step,
+            a.status,
+            f.rho_mean.unwrap_or(f64::NAN),
+            f.rho_min.unwrap_or(f64::NAN),
+            f.rho_max.unwrap_or(f64::NAN)
+        );
     }
     println!(
         "wrote sweep.csv, sweep.json, sweep_ms.png/svg, sweep_iterations.png/svg to {}",

@@ -370,8 +370,17 @@ fn sweep_rho_reports_the_fastest_rho_it_ran() {
     let ms: Vec<f64> = csv::Reader::from_path(out.join("sweep.csv"))
         .unwrap()
         .records()
-        .map(|r| r.unwrap()[3].parse().unwrap())
+        .map(Result::unwrap)
+        .filter(|r| &r[0] != "auto")
+        .map(|r| r[3].parse().unwrap())
         .collect();
+    assert_eq!(ms.len(), 3);
+    assert!(
+        report["auto"]["spec"]
+            .as_str()
+            .unwrap()
+            .ends_with("rho=auto")
+    );
     let best = (0..3).min_by(|&a, &b| ms[a].total_cmp(&ms[b])).unwrap();
     let best_rho = report["best"]["rho"].as_f64().unwrap();
     assert!((best_rho - [0.85, 0.9, 0.95][best]).abs() < 1e-9);
@@ -479,7 +488,10 @@ fn experiment_commands_reject_bad_options_with_one_line() {
         let e = stderr(&o);
         assert!(e.contains(expected), "{args:?}: {e}");
         let first = e.lines().next().unwrap_or_default();
-        assert!(first.starts_with("error: ") && first.contains(expected), "{e}");
+        assert!(
+            first.starts_with("error: ") && first.contains(expected),
+            "{e}"
+        );
         assert!(!e.contains("panicked"), "{e}");
     }
 }

@@ -12,6 +12,8 @@ pub enum StepStatus {
     MaxIterations,
     /// A position became NaN or infinite; the state is not usable any more.
     NonFinite,
+    /// The outer iteration blew up: its displacement kept growing even unaccelerated.
+    Diverged,
 }
 
 /// Everything measured in one time step.
@@ -42,6 +44,13 @@ pub struct StepRecord {
     pub inner_iterations: usize,
     /// Accelerator restarts (omega back to 1 after a growing displacement).
     pub restarts: usize,
+    /// Divergence safeguard events: the accelerator switched off after the displacement grew
+    /// for [`crate::step::GROWTH_LIMIT`] iterations, and the final divergence, if any.
+    pub safeguards: usize,
+    /// The outer iteration where a blow-up or a non-finite value began (1-based), if any.
+    pub failed_iteration: Option<usize>,
+    /// The accelerator's spectral-radius estimate in this step (none without accelerator).
+    pub rho: Option<f64>,
     /// The last outer iteration's `max_j |X_j(k+1) - X_j(k)| / d` (compare with tau).
     pub stop_residual: f64,
     /// How the step ended.
@@ -65,6 +74,11 @@ impl StepRecord {
     /// Whether any value became NaN or infinite.
     pub fn non_finite(&self) -> bool {
         self.status == StepStatus::NonFinite
+    }
+
+    /// Whether the run cannot go on: a non-finite value or a blown-up outer iteration.
+    pub fn diverged(&self) -> bool {
+        matches!(self.status, StepStatus::NonFinite | StepStatus::Diverged)
     }
 }
 

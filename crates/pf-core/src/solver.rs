@@ -65,6 +65,13 @@ pub trait Accelerator: Send {
         current: &[Vec3],
         previous: &[Vec3],
     ) -> bool;
+
+    /// The divergence safeguard's fall-back: no acceleration (omega = 1) for the rest of the
+    /// time step.
+    fn fall_back(&mut self);
+
+    /// The spectral-radius estimate used in this step (fixed, or estimated online).
+    fn rho(&self) -> Option<f64>;
 }
 
 /// A solver: a backend plus an optional accelerator, with the spec it was built from.

@@ -21,6 +21,11 @@ use crate::solver::{SolveError, Solver};
 use crate::system::{Formulation, GlobalSystem, SystemBuffers};
 use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
 
+/// Consecutive outer iterations of growing displacement that the divergence safeguard takes
+/// as a blow-up once the displacement also exceeds the step's first one: the first time in a
+/// step the accelerator falls back to omega = 1, the second time the step ends as diverged.
+pub const GROWTH_LIMIT: usize = 5;
+
 /// The common stop rule of the outer iterations (DESIGN 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StopRule {
@@ -286,6 +291,8 @@ impl Stepper {
         let tolerance = self.scheme.stop.tau * self.scheme.spacing();
         let (mut outer, mut inner, mut restarts, mut residual) = (0, 0, 0, 0.0);
         let mut status = StepStatus::MaxIterations;
+        let mut guard = GrowthGuard::default();
+        let (mut safeguards, mut failed_iteration) = (0, None);
         while outer < self.scheme.stop.max_iterations {
             local_t.time(|| {
                 if outer > 0 {
@@ -317,13 +324,29 @@ impl Stepper {
             if !finite {
                 status = StepStatus::NonFinite;
                 residual = f64::NAN;
+                failed_iteration = Some(outer);
                 break;
             }
             if displacement < tolerance {
                 status = StepStatus::Converged;
                 break;
             }
+            if let Some(began) = guard.blow_up(outer, displacement) {
+                safeguards += 1;
+                match solver.accelerator.as_mut().filter(|_| !guard.fell_back) {
+                    Some(acc) => {
+                        acc.fall_back();
+                        guard.fell_back = true;
+                    }
+                    None => {
+                        status = StepStatus::Diverged;
+                        failed_iteration = Some(began);
+                        break;
+                    }
+                }
+            }
         }
+        let rho = solver.accelerator.as_ref().and_then(|a| a.rho());
         w.system = system.into_buffers();
 
         let (density_error_mean, density_error_max, max_speed, escaped) =
@@ -343,6 +366,9 @@ impl Stepper {
             outer_iterations: outer,
             inner_iterations: inner,
             restarts,
+            safeguards,
+            failed_iteration,
+            rho,
             stop_residual: residual,
             status,
             density_error_mean,
@@ -433,6 +459,40 @@ impl Stepper {
             nan_or(speed, speed_finite),
             escaped,
         )
+    }
+}
+
+/// The divergence safeguard's memory within a step: the first and the last displacement and
+/// how many iterations in a row it grew.
+#[derive(Default)]
+struct GrowthGuard {
+    first: f64,
+    last: f64,
+    growing: usize,
+    /// The accelerator was switched off in this step.
+    fell_back: bool,
+}
+
+impl GrowthGuard {
+    /// Records iteration `k`'s displacement; after [`GROWTH_LIMIT`] growths in a row to above
+    /// the first displacement returns the iteration where the growth began (and starts
+    /// counting again).
+    fn blow_up(&mut self, k: usize, displacement: f64) -> Option<usize> {
+        if k == 1 {
+            self.first = displacement;
+        }
+        self.growing = if k > 1 && displacement > self.last {
+            self.growing + 1
+        } else {
+            0
+        };
+        self.last = displacement;
+        if self.growing >= GROWTH_LIMIT && displacement > self.first {
+            self.growing = 0;
+            Some(k - GROWTH_LIMIT)
+        } else {
+            None
+        }
     }
 }
 

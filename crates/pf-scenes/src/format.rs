@@ -76,7 +76,12 @@ pub struct Scene {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub container: Option<BoxSpec>,
     /// Fluid blocks, each filled with a cubic lattice.
+    #[serde(default)]
     pub fluid_blocks: Vec<FluidBlock>,
+    /// Single fluid particles at rest (m), after the blocks' (they may coincide: degenerate
+    /// test cases).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fluid_points: Vec<[f64; 3]>,
     /// Collision objects, sampled as boundary particles; absent: none is built.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<ObstacleSpec>,
@@ -145,8 +150,9 @@ pub struct BoxSpec {
     pub max: [f64; 3],
 }
 
-/// A block of fluid: lattice points from `min + 2r` with spacing `2r`, `round(L / 2r) - 1`
-/// per edge of length `L` (DESIGN 4).
+/// A block of fluid: lattice points from `min + s` with spacing `s = spacing * 2r`,
+/// `round(L / s) - 1` per edge of length `L` (DESIGN 4; `spacing` below 1 packs the fluid
+/// over-dense).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FluidBlock {
@@ -157,6 +163,9 @@ pub struct FluidBlock {
     /// Initial velocity (m/s).
     #[serde(default = "zero")]
     pub velocity: [f64; 3],
+    /// Lattice spacing as a fraction of `2r`, in (0, 4].
+    #[serde(default = "one")]
+    pub spacing: f64,
 }
 
 /// `{ "fixed": h }` or `{ "cfl": c, "min": h_min, "max": h_max }` (absent `cfl` keys default).
@@ -201,6 +210,16 @@ pub enum FormulationSpec {
     Selection,
     /// `A_i = B_i = I - 11^T/|S_i|`: coupled SPD global matrix.
     Centered,
+}
+
+impl FormulationSpec {
+    /// The name as the scene format spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FormulationSpec::Selection => "selection",
+            FormulationSpec::Centered => "centered",
+        }
+    }
 }
 
 /// The local projection's step scale (DESIGN 2).

@@ -1,5 +1,5 @@
-//! Particle generation (DESIGN 4): fluid blocks on a cubic lattice of spacing `2r` starting at
-//! `min + 2r`, and the box container's walls sampled regularly at about `r` spacing.
+//! Particle generation (DESIGN 4): fluid blocks on a cubic lattice of spacing `2r` (times the
+//! block's `spacing`) starting one spacing in from `min`, and the box container's walls sampled regularly at about `r` spacing.
 
 use nalgebra::Vector3;
 
@@ -7,10 +7,12 @@ use crate::format::{BoxSpec, FluidBlock};
 
 type Vec3 = Vector3<f64>;
 
-/// Lattice points per axis of a block: `round(L / 2r) - 1` (0 when the edge is too short).
+/// Lattice points per axis of a block: `round(L / s) - 1` with `s = spacing * 2r` (0 when the
+/// edge is too short).
 pub fn lattice_counts(block: &FluidBlock, r: f64) -> [usize; 3] {
+    let s = block.spacing * 2.0 * r;
     [0, 1, 2].map(|a| {
-        let cells = ((block.max[a] - block.min[a]) / (2.0 * r)).round();
+        let cells = ((block.max[a] - block.min[a]) / s).round();
         if cells.is_finite() && cells >= 2.0 {
             cells as usize - 1
         } else {
@@ -22,7 +24,7 @@ pub fn lattice_counts(block: &FluidBlock, r: f64) -> [usize; 3] {
 /// The lattice points of a block, x fastest.
 pub fn fill_block(block: &FluidBlock, r: f64) -> Vec<Vec3> {
     let [nx, ny, nz] = lattice_counts(block, r);
-    let d = 2.0 * r;
+    let d = block.spacing * 2.0 * r;
     let min = Vec3::from(block.min);
     let mut points = Vec::with_capacity(nx * ny * nz);
     for k in 1..=nz {
@@ -96,10 +98,20 @@ mod tests {
             min: [-2.0, 0.0, -0.65],
             max: [-0.45, 2.05, 0.65],
             velocity: [0.0; 3],
+            spacing: 1.0,
         };
         assert_eq!(lattice_counts(&block, 0.025), [30, 40, 25]);
         let pts = fill_block(&block, 0.025);
         assert_eq!(pts.len(), 30_000);
         assert!((pts[0] - Vec3::new(-1.95, 0.05, -0.6)).norm() < 1e-12);
+        // An over-dense block: spacing 0.8 of 2r, one spacing in from min.
+        let dense = FluidBlock {
+            spacing: 0.8,
+            ..block
+        };
+        let pts = fill_block(&dense, 0.025);
+        assert_eq!(lattice_counts(&dense, 0.025), [38, 50, 31]);
+        assert!((pts[1] - pts[0]).norm() - 0.04 < 1e-12);
+        assert!((pts[0] - Vec3::new(-1.96, 0.04, -0.61)).norm() < 1e-12);
     }
 }

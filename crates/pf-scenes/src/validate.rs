@@ -125,11 +125,20 @@ fn validate_time_step(scene: &Scene) -> Result<(), Invalid> {
 }
 
 fn validate_blocks(scene: &Scene) -> Result<(), Invalid> {
-    if scene.fluid_blocks.is_empty() {
+    if scene.fluid_blocks.is_empty() && scene.fluid_points.is_empty() {
         return fail(
             "fluid_blocks",
-            "the scene has no fluid: give at least one block",
+            "the scene has no fluid: give at least one block (or fluid_points)",
         );
+    }
+    for (k, p) in scene.fluid_points.iter().enumerate() {
+        let field = format!("fluid_points[{k}]");
+        finite3(&field, p)?;
+        if let Some(c) = &scene.container
+            && (0..3).any(|a| p[a] < c.min[a] || p[a] > c.max[a])
+        {
+            return fail(field, format!("lies outside the container ({p:?})"));
+        }
     }
     const SLACK: f64 = 1e-9;
     for (k, block) in scene.fluid_blocks.iter().enumerate() {
@@ -140,6 +149,12 @@ fn validate_blocks(scene: &Scene) -> Result<(), Invalid> {
         };
         valid_box(&field, &as_box)?;
         finite3(&format!("{field}.velocity"), &block.velocity)?;
+        if !(block.spacing > 0.0 && block.spacing <= 4.0) {
+            return fail(
+                format!("{field}.spacing"),
+                format!("must lie in (0, 4], got {}", block.spacing),
+            );
+        }
         let counts = lattice_counts(block, scene.particle_radius);
         if counts.contains(&0) {
             return fail(

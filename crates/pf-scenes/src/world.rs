@@ -93,23 +93,38 @@ impl World {
             boundary.extend(poisson_disk(&parts, r, 0x5eed + index as u64));
             obstacles.push(Arc::new(Obstacle { parts }));
         }
-        // Lattice points inside an obstacle or within 2r of its surface are not generated.
+        // A block must not reach into an obstacle; lattice points within 2r of its surface are
+        // not generated.
         let clear = |p: &Vec3| {
             obstacles
                 .iter()
                 .all(|o| !o.inside(p) && !o.near_surface(p, 2.0 * r))
         };
         let (mut x, mut v) = (Vec::new(), Vec::new());
-        for block in &scene.fluid_blocks {
-            let points: Vec<Vec3> = fill_block(block, r)
-                .into_iter()
-                .filter(|p| clear(p))
-                .collect();
+        for (k, block) in scene.fluid_blocks.iter().enumerate() {
+            let lattice = fill_block(block, r);
+            for (j, o) in obstacles.iter().enumerate() {
+                let inside = lattice.iter().filter(|p| o.inside(p)).count();
+                if inside > 0 {
+                    return Err(SceneError::Invalid {
+                        origin: format!("scene '{}'", scene.name),
+                        field: format!("fluid_blocks[{k}]"),
+                        message: format!(
+                            "overlaps obstacles[{j}] ({inside} lattice points inside it)"
+                        ),
+                    });
+                }
+            }
+            let points: Vec<Vec3> = lattice.into_iter().filter(|p| clear(p)).collect();
             v.extend(std::iter::repeat_n(
                 Vec3::from(block.velocity),
                 points.len(),
             ));
             x.extend(points);
+        }
+        for p in &scene.fluid_points {
+            x.push(Vec3::from(*p));
+            v.push(Vec3::zeros());
         }
         Ok(Self {
             scheme: scheme_of(scene),

@@ -71,25 +71,53 @@ const SCENE: &str = r#"{
 }"#;
 
 #[test]
-fn no_fluid_particle_is_generated_inside_or_next_to_an_obstacle() {
+fn a_block_reaching_into_an_obstacle_is_an_error() {
     for mesh in ["sphere", "box", "torus", "statue"] {
         let scene = parse(&SCENE.replace("MESH", mesh), "test.json").unwrap();
-        let world = World::build(&scene).unwrap();
-        let obstacle = &world.obstacles[0];
-        let plain = World::build(&parse(&SCENE.replace(r#"{ "mesh": "MESH", "scale": 0.4, "rotate": [0, 30, 0], "translate": [0, 0.25, 0] }"#, ""), "t").unwrap()).unwrap();
+        let e = World::build(&scene).unwrap_err().to_string();
         assert!(
-            world.fluid.len() < plain.fluid.len(),
-            "{mesh} removed no fluid"
+            e.contains("fluid_blocks[0]") && e.contains("overlaps obstacles[0]"),
+            "{mesh}: {e}"
         );
-        for p in &world.fluid.x {
-            assert!(
-                !obstacle.inside(p) && !obstacle.near_surface(p, 0.05),
-                "{mesh}: fluid at {p:?}"
-            );
-        }
-        // Its boundary samples were added to the container's.
-        assert!(world.boundary.len() > plain.boundary.len(), "{mesh}");
     }
+}
+
+#[test]
+fn no_fluid_particle_is_generated_next_to_an_obstacle() {
+    // A box [-0.18, 0.22] x [0.05, 0.45] x [-0.2, 0.2] and a block whose last lattice column
+    // (x = -0.20) lies 0.02 from its face: that column is not generated.
+    let text = SCENE
+        .replace("MESH", "box")
+        .replace(
+            "\"rotate\": [0, 30, 0], \"translate\": [0, 0.25, 0]",
+            "\"translate\": [0.02, 0.25, 0]",
+        )
+        .replace("\"max\": [0.5, 0.6, 0.5]", "\"max\": [-0.13, 0.6, 0.5]");
+    let world = World::build(&parse(&text, "test.json").unwrap()).unwrap();
+    let obstacle = &world.obstacles[0];
+    let block = &parse(&text, "t").unwrap().fluid_blocks[0];
+    let lattice = pf_scenes::generate::fill_block(block, 0.025);
+    assert!(world.fluid.len() < lattice.len(), "nothing removed");
+    for p in &world.fluid.x {
+        assert!(
+            !obstacle.inside(p) && !obstacle.near_surface(p, 0.05),
+            "fluid at {p:?}"
+        );
+    }
+    // Its boundary samples were added to the container's.
+    let plain = World::build(
+        &parse(
+            &text.replace(
+                r#"{ "mesh": "box", "scale": 0.4, "translate": [0.02, 0.25, 0] }"#,
+                "",
+            ),
+            "t",
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert!(plain.obstacles.is_empty());
+    assert!(world.boundary.len() > plain.boundary.len());
 }
 
 #[test]
@@ -102,11 +130,18 @@ fn an_obj_file_gives_the_same_samples_as_the_procedural_mesh() {
         (read.vertices.len(), read.triangles.len()),
         (mesh.vertices.len(), mesh.triangles.len())
     );
-    let text = SCENE.replace("MESH", "ball.obj");
+    let above = |t: String| {
+        t.replace(
+            "\"min\": [-0.5, 0, -0.5], \"max\": [0.5, 0.6, 0.5]",
+            "\"min\": [-0.5, 0.7, -0.5], \"max\": [0.5, 1, 0.5]",
+        )
+    };
+    let text = above(SCENE.replace("MESH", "ball.obj"));
     let scene_file = dir.path().join("scene.json");
     std::fs::write(&scene_file, &text).unwrap();
     let from_obj = World::build(&pf_scenes::load(&scene_file).unwrap()).unwrap();
-    let built_in = World::build(&parse(&SCENE.replace("MESH", "sphere"), "t").unwrap()).unwrap();
+    let built_in =
+        World::build(&parse(&above(SCENE.replace("MESH", "sphere")), "t").unwrap()).unwrap();
     assert_eq!(from_obj.boundary.len(), built_in.boundary.len());
     let worst = from_obj
         .boundary

@@ -4,7 +4,8 @@
 //! (golub-varga) or `4/(4 - rho^2)` (wscg, the paper as printed), and
 //! `omega_{t+1} = 4/(4 - rho^2 omega_t)`. When the global step's displacement
 //! `max_j |X~_j(k+1) - X_j(k)|` grows from one iteration to the next, the schedule restarts
-//! at `omega_1 = 1`.
+//! at `omega_1 = 1`. With `rho = auto` the estimate is made in each step from the ratio of
+//! the last two unaccelerated displacements, `delta_S / delta_{S-1}`, times a safety factor.
 
 use pf_core::parallel::max_and_finite;
 use pf_core::{Accelerator, Vec3};
@@ -38,11 +39,27 @@ pub fn omega_sequence(schedule: Schedule, rho: f64, count: usize) -> Vec<f64> {
     out
 }
 
+/// The safety factor of the online estimate: `rho = SAFETY * delta_S / delta_{S-1}`.
+pub const AUTO_SAFETY: f64 = 0.95;
+/// The largest online estimate.
+pub const AUTO_MAX: f64 = 0.99;
+/// The online estimate before the first one is made (the paper's best fixed value).
+pub const AUTO_INITIAL: f64 = 0.925;
+
+/// How rho is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rho {
+    /// A fixed value in (0, 1).
+    Fixed(f64),
+    /// Estimated in each step (DESIGN 3: `rho = auto`).
+    Auto,
+}
+
 /// Parameters of the accelerator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChebyshevParams {
-    /// The spectral-radius estimate, in (0, 1).
-    pub rho: f64,
+    /// The spectral-radius estimate.
+    pub rho: Rho,
     /// Unaccelerated iterations at the start of each step.
     pub delay: usize,
     /// Under-relaxation of the global step's correction.
@@ -53,24 +70,41 @@ pub struct ChebyshevParams {
     pub restart: bool,
 }
 
+/// The online estimate from two successive unaccelerated displacements (none when they do
+/// not give a positive finite ratio).
+pub fn estimate_rho(before: f64, last: f64) -> Option<f64> {
+    let ratio = last / before;
+    (ratio.is_finite() && ratio > 0.0).then(|| (AUTO_SAFETY * ratio).min(AUTO_MAX))
+}
+
 /// The accelerator's state within a time step.
 #[derive(Clone, Debug)]
 pub struct Chebyshev {
     params: ChebyshevParams,
+    /// The rho in use (for `auto`, the latest estimate).
+    rho: f64,
     /// Index in the schedule of the last accelerated iteration (0: none yet).
     t: usize,
     omega: f64,
     last_displacement: f64,
+    /// Switched off by the divergence safeguard for the rest of the step.
+    off: bool,
 }
 
 impl Chebyshev {
     /// An accelerator with these parameters.
     pub fn new(params: ChebyshevParams) -> Self {
+        let rho = match params.rho {
+            Rho::Fixed(r) => r,
+            Rho::Auto => AUTO_INITIAL,
+        };
         Self {
             params,
+            rho,
             t: 0,
             omega: 1.0,
             last_displacement: f64::INFINITY,
+            off: false,
         }
     }
 }
@@ -80,6 +114,15 @@ impl Accelerator for Chebyshev {
         self.t = 0;
         self.omega = 1.0;
         self.last_displacement = f64::INFINITY;
+        self.off = false;
+    }
+
+    fn fall_back(&mut self) {
+        self.off = true;
+    }
+
+    fn rho(&self) -> Option<f64> {
+        Some(self.rho)
     }
 
     fn accelerate(
@@ -92,16 +135,23 @@ impl Accelerator for Chebyshev {
         let p = self.params;
         let (displacement, _) = max_and_finite(next.len(), |j| (next[j] - current[j]).norm());
         let grew = displacement > self.last_displacement;
+        if p.rho == Rho::Auto
+            && k == p.delay
+            && k > 0
+            && let Some(rho) = estimate_rho(self.last_displacement, displacement)
+        {
+            self.rho = rho;
+        }
         self.last_displacement = displacement;
         let restarted = p.restart && grew && self.t > 1;
         if restarted {
             self.t = 0;
         }
-        if k < p.delay {
+        if k < p.delay || self.off {
             self.omega = 1.0;
         } else {
             self.t += 1;
-            self.omega = omega(p.schedule, p.rho, self.t, self.omega);
+            self.omega = omega(p.schedule, self.rho, self.t, self.omega);
         }
         let (omega, gamma) = (self.omega, p.gamma);
         next.par_iter_mut()
@@ -114,6 +164,15 @@ impl Accelerator for Chebyshev {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn online_rho_is_the_displacement_ratio_times_the_safety_factor() {
+        assert_eq!(estimate_rho(2.0, 1.0), Some(0.5 * AUTO_SAFETY));
+        assert_eq!(estimate_rho(1.0, 5.0), Some(AUTO_MAX));
+        assert_eq!(estimate_rho(0.0, 1.0), None);
+        assert_eq!(estimate_rho(1.0, 0.0), None);
+        assert_eq!(estimate_rho(f64::NAN, 1.0), None);
+    }
 
     #[test]
     fn omega_sequences_match_design_reference_values() {

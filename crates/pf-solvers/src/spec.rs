@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use pf_core::{Accelerator, DiagonalSolve, GlobalSolver, Solver};
 
 use crate::cg::{ConjugateGradient, Preconditioner};
-use crate::chebyshev::{Chebyshev, ChebyshevParams, Schedule};
+use crate::chebyshev::{Chebyshev, ChebyshevParams, Rho, Schedule};
 use crate::inner::InnerStop;
 use crate::jacobi::Jacobi;
 use crate::ldlt::Ldlt;
@@ -37,7 +37,7 @@ const CHEBYSHEV_PARAMS: &[Param] = &[
     Param {
         name: "rho",
         default: "0.925",
-        help: "spectral-radius estimate, in (0, 1) (the paper's best for its 88k dam break)",
+        help: "spectral-radius estimate, in (0, 1) (the paper's best for its 88k dam break), or auto: estimated in each step from the last two unaccelerated displacements (needs S >= 1)",
     },
     Param {
         name: "S",
@@ -345,9 +345,15 @@ impl Part {
     }
 
     fn chebyshev(&self) -> Result<ChebyshevParams, SpecError> {
+        let delay = self.count("S", 0)?;
+        let rho = match self.value("rho") {
+            "auto" if delay == 0 => return Err(self.bad("rho", "auto needs S >= 1")),
+            "auto" => Rho::Auto,
+            _ => Rho::Fixed(self.between("rho", 0.0, 1.0)?),
+        };
         Ok(ChebyshevParams {
-            rho: self.between("rho", 0.0, 1.0)?,
-            delay: self.count("S", 0)?,
+            rho,
+            delay,
             gamma: self.between("gamma", 0.0, 2.0)?,
             schedule: self.choice(
                 "schedule",

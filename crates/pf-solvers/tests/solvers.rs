@@ -210,7 +210,7 @@ fn chebyshev_with_the_true_rho_needs_a_third_of_the_jacobi_iterations() {
     let jacobi = iterations_to(1e-8, None);
     for schedule in [Schedule::GolubVarga, Schedule::Wscg] {
         let mut chebyshev = Chebyshev::new(ChebyshevParams {
-            rho,
+            rho: pf_solvers::chebyshev::Rho::Fixed(rho),
             delay: 0,
             gamma: 1.0,
             schedule,
