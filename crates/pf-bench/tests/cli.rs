@@ -495,3 +495,114 @@ fn experiment_commands_reject_bad_options_with_one_line() {
         assert!(!e.contains("panicked"), "{e}");
     }
 }
+
+#[test]
+fn ctrl_c_ends_a_run_with_an_interrupted_summary_of_the_steps_done() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let child = Command::new(env!("CARGO_BIN_EXE_pfbench"))
+        .args(["run", "--steps", "100000", "--quiet", "--out"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let csv = out.join("steps.csv");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 4 {
+        assert!(started.elapsed().as_secs() < 120, "the run did not start");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "interrupted");
+    let rows = csv::Reader::from_path(&csv).unwrap().records().count();
+    assert_eq!(summary["figures"]["steps"].as_u64().unwrap() as usize, rows);
+    assert!((3..100000).contains(&rows));
+}
+
+#[test]
+fn stability_gives_every_case_a_verdict_and_goes_on_after_a_diverged_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let suite = dir.path().join("suite");
+    std::fs::create_dir(&suite).unwrap();
+    for case in ["over_dense", "single_particle"] {
+        std::fs::copy(
+            scene(&format!("stability/{case}.json")),
+            suite.join(format!("{case}.json")),
+        )
+        .unwrap();
+    }
+    let out = dir.path().join("out");
+    let o = pfbench(&[
+        "stability",
+        "--suite",
+        suite.to_str().unwrap(),
+        "--solvers",
+        "diagonal,chebyshev",
+        "--steps",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<csv::StringRecord> = csv::Reader::from_path(out.join("stability.csv"))
+        .unwrap()
+        .records()
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(rows.len(), 8, "2 cases x 2 formulations x 2 solvers");
+    let verdict = |case: &str, formulation: &str, solver: &str| -> String {
+        rows.iter()
+            .find(|r| &r[0] == case && &r[1] == formulation && &r[2] == solver)
+            .map(|r| r[3].to_string())
+            .unwrap()
+    };
+    // The over-dense start explodes in its first step; the suite records it and goes on.
+    assert_eq!(verdict("over_dense", "selection", "diagonal"), "diverged");
+    assert_eq!(
+        verdict("single_particle", "selection", "diagonal"),
+        "stable"
+    );
+    assert_eq!(
+        verdict("single_particle", "centered", "chebyshev"),
+        "stable"
+    );
+    // The diagonal solve cannot run the coupled system: failed, with the reason.
+    assert_eq!(verdict("single_particle", "centered", "diagonal"), "failed");
+    let md = std::fs::read_to_string(out.join("stability.md")).unwrap();
+    assert!(md.contains("| over_dense | selection | diverged |"), "{md}");
+    let report = json(&out.join("stability.json"));
+    assert_eq!(report["results"].as_array().unwrap().len(), 8);
+    assert_plots(&out, &["stability".to_string()]);
+}
+
+#[test]
+fn an_unwritable_output_directory_is_a_one_line_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let inside = file.join("out");
+    for command in [
+        &["run", "--steps", "1"][..],
+        &["compare", "--steps", "1"][..],
+    ] {
+        let mut args = command.to_vec();
+        args.extend(["--out", inside.to_str().unwrap(), "--quiet"]);
+        let o = pfbench(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let e = stderr(&o);
+        assert!(
+            e.starts_with("error: ") && e.contains("cannot create the output directory"),
+            "{e}"
+        );
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+    }
+}

@@ -529,3 +529,40 @@ fn xsph(
     }));
     std::mem::swap(&mut fluid.v, scratch);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{GROWTH_LIMIT, GrowthGuard};
+
+    #[test]
+    fn safeguard_fires_only_on_sustained_growth_above_the_first_displacement() {
+        // Growing for GROWTH_LIMIT iterations, but still below the first displacement: a slow
+        // start, not a blow-up.
+        let mut guard = GrowthGuard::default();
+        let slow = [1.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7];
+        assert!(
+            slow.iter()
+                .enumerate()
+                .all(|(k, &d)| guard.blow_up(k + 1, d).is_none())
+        );
+        // Growing past the first: reported at the iteration where the growth began.
+        let mut guard = GrowthGuard::default();
+        let blow_up = [1.0, 0.5, 0.8, 1.2, 2.0, 4.0, 8.0];
+        let fired: Vec<Option<usize>> = blow_up
+            .iter()
+            .enumerate()
+            .map(|(k, &d)| guard.blow_up(k + 1, d))
+            .collect();
+        assert_eq!(fired[..6], [None; 6]);
+        assert_eq!(fired[6], Some(7 - GROWTH_LIMIT));
+        // One shrinking iteration resets the count.
+        let mut guard = GrowthGuard::default();
+        let wobble = [1.0, 2.0, 3.0, 4.0, 5.0, 4.5, 6.0, 7.0, 8.0, 9.0];
+        assert!(
+            wobble
+                .iter()
+                .enumerate()
+                .all(|(k, &d)| guard.blow_up(k + 1, d).is_none())
+        );
+    }
+}

@@ -65,7 +65,13 @@ pub fn poisson_disk(parts: &[Solid], radius: f64, seed: u64) -> Vec<Vec3> {
         let conflict = (-1..=1).any(|dx| {
             (-1..=1).any(|dy| {
                 (-1..=1).any(|dz| {
-                    grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz])
+                    // Saturating: a far-away (absurdly placed) obstacle must not overflow.
+                    let cell = [
+                        c[0].saturating_add(dx),
+                        c[1].saturating_add(dy),
+                        c[2].saturating_add(dz),
+                    ];
+                    grid.get(&cell)
                         .is_some_and(|list| list.iter().any(|&i| (kept[i] - p).norm() < radius))
                 })
             })

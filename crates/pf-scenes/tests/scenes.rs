@@ -229,3 +229,200 @@ fn dam_break_small_is_bitwise_identical_on_one_and_two_threads() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// A random edit of a scene file's text.
+#[derive(Clone, Debug)]
+enum Mutation {
+    /// Remove `len` bytes at a position.
+    Delete(usize, usize),
+    /// Insert text at a position.
+    Insert(usize, String),
+    /// Replace the n-th number with a value.
+    Number(usize, String),
+    /// Replace the n-th quoted string with another.
+    Text(usize, String),
+}
+
+fn apply(text: &str, m: &Mutation) -> String {
+    let at = |p: usize| {
+        let mut p = p % (text.len() + 1);
+        while !text.is_char_boundary(p) {
+            p -= 1;
+        }
+        p
+    };
+    // (start, end) of every number and every quoted string.
+    let spans = |quoted: bool| -> Vec<(usize, usize)> {
+        let bytes = text.as_bytes();
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i < bytes.len() {
+            let starts = if quoted {
+                bytes[i] == b'"'
+            } else {
+                bytes[i].is_ascii_digit() || bytes[i] == b'-'
+            };
+            if !starts {
+                i += 1;
+                continue;
+            }
+            let mut j = i + 1;
+            if quoted {
+                while j < bytes.len() && bytes[j] != b'"' {
+                    j += 1;
+                }
+                j = (j + 1).min(bytes.len());
+            } else {
+                while j < bytes.len()
+                    && (bytes[j].is_ascii_alphanumeric() || b".-+".contains(&bytes[j]))
+                {
+                    j += 1;
+                }
+            }
+            out.push((i, j));
+            i = j;
+        }
+        out
+    };
+    let replace = |spans: Vec<(usize, usize)>, n: usize, with: &str| match spans
+        .get(n % spans.len().max(1))
+    {
+        Some(&(a, b)) => format!("{}{with}{}", &text[..a], &text[b..]),
+        None => text.to_string(),
+    };
+    match m {
+        Mutation::Delete(p, len) => {
+            let a = at(*p);
+            let b = at(a + len);
+            format!("{}{}", &text[..a], &text[b.max(a)..])
+        }
+        Mutation::Insert(p, s) => {
+            let a = at(*p);
+            format!("{}{s}{}", &text[..a], &text[a..])
+        }
+        Mutation::Number(n, v) => replace(spans(false), *n, v),
+        Mutation::Text(n, v) => replace(spans(true), *n, v),
+    }
+}
+
+fn mutation() -> impl proptest::strategy::Strategy<Value = Mutation> {
+    use proptest::prelude::*;
+    let numbers = prop::sample::select(vec![
+        "0",
+        "-1",
+        "-0.025",
+        "1e308",
+        "-1e308",
+        "1e-320",
+        "NaN",
+        "nan",
+        "Infinity",
+        "1e999",
+        "18446744073709551616",
+        "0.5",
+        "3",
+        "\"x\"",
+        "null",
+        "[]",
+        "{}",
+        "true",
+        "[1, 2]",
+    ]);
+    let texts = prop::sample::select(vec![
+        "\"\"",
+        "\"statue\"",
+        "\"no/such.obj\"",
+        "\"centered\"",
+        "\"bogus\"",
+        "\"fixed\"",
+        "\"cfl\"",
+        "\"min\"",
+        "\"max\"",
+        "\"fluid_points\"",
+        "\"spacing\"",
+        "\"velocity\"",
+        "\"name\"",
+        "\"neighbor_count\"",
+        "\"steps\"",
+        "\"\\u0000\"",
+        "\"é\"",
+    ]);
+    let snippets = prop::sample::select(vec![
+        "{",
+        "}",
+        "[",
+        "]",
+        ",",
+        ":",
+        "\"",
+        "0",
+        "-",
+        "e",
+        ".",
+        " ",
+        "\n",
+        "\"x\": 1,",
+        "\"fluid_blocks\": [],",
+        "\"spacing\": 0,",
+        "\"fluid_points\": [[0, 0, 0]],",
+        "\"obstacles\": [{\"mesh\": \"statue\", \"scale\": 0.1}],",
+        "null",
+        "é",
+    ]);
+    prop_oneof![
+        (any::<usize>(), 0usize..40).prop_map(|(p, l)| Mutation::Delete(p, l)),
+        (any::<usize>(), snippets).prop_map(|(p, s)| Mutation::Insert(p, s.to_string())),
+        (any::<usize>(), numbers).prop_map(|(n, v)| Mutation::Number(n, v.to_string())),
+        (any::<usize>(), texts).prop_map(|(n, v)| Mutation::Text(n, v.to_string())),
+    ]
+}
+
+/// The number of random mutations the property test below runs (README and the closing
+/// note quote it).
+const MUTATION_CASES: u32 = 3000;
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config {
+        cases: MUTATION_CASES,
+        failure_persistence: None,
+        ..proptest::test_runner::Config::default()
+    })]
+
+    /// Parsing (with validation) a randomly mutated scene file returns a scene or an error
+    /// that names the file, and never panics; a scene that parses builds or errors too,
+    /// unless it asks for more than a million particles (left out: that is a big scene, not
+    /// bad input).
+    #[test]
+    fn mutated_scene_files_parse_or_fail_cleanly(
+        file in proptest::sample::select(vec![
+            "dam_break_small.json", "obstacle_small.json", "hydrostatic_column.json",
+            "stability/impact.json", "stability/coincident_pair.json", "stability/over_dense.json",
+        ]),
+        edits in proptest::collection::vec(mutation(), 1..4),
+    ) {
+        let text = std::fs::read_to_string(bench_scenes().join(file)).unwrap();
+        let mutated = edits.iter().fold(text, |t, m| apply(&t, m));
+        match parse(&mutated, "mutated.json") {
+            Ok(scene) => {
+                let lattice: f64 = scene
+                    .fluid_blocks
+                    .iter()
+                    .map(|b| {
+                        pf_scenes::generate::lattice_counts(b, scene.particle_radius)
+                            .iter()
+                            .map(|&n| n as f64)
+                            .product::<f64>()
+                    })
+                    .sum();
+                let walls = scene.container.map_or(0.0, |c| {
+                    let a = |k: usize| (c.max[k] - c.min[k]) / scene.particle_radius;
+                    2.0 * (a(0) * a(1) + a(1) * a(2) + a(0) * a(2))
+                });
+                if lattice + walls < 1e6 && scene.obstacles.iter().all(|o| o.scale < 10.0) {
+                    let _ = World::build(&scene);
+                }
+            }
+            Err(e) => proptest::prop_assert!(e.to_string().starts_with("mutated.json"), "{}", e),
+        }
+    }
+}

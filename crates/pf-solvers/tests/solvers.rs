@@ -359,3 +359,25 @@ fn centered_formulation_keeps_momentum_at_any_tau() {
         }
     }
 }
+
+#[test]
+fn online_rho_is_estimated_and_logged_in_every_accelerated_step() {
+    let scene = scene("dam_break_small.json", "selection");
+    let mut sim = World::build(&scene).unwrap().into_stepper();
+    let mut solver = from_spec("chebyshev:rho=auto").unwrap();
+    let rhos: Vec<f64> = (0..40)
+        .map(|_| sim.step(&mut solver).unwrap().rho.unwrap())
+        .collect();
+    assert!(rhos.iter().all(|&r| r > 0.0 && r <= 0.99), "{rhos:?}");
+    let first = pf_solvers::chebyshev::AUTO_INITIAL;
+    assert!(
+        rhos.iter().any(|&r| r != first),
+        "no step made an estimate: {rhos:?}"
+    );
+    assert!(from_spec("chebyshev:rho=auto,S=0").is_err());
+    // A fixed rho is logged as it is; no accelerator, no rho.
+    let mut fixed = from_spec("chebyshev:rho=0.8").unwrap();
+    assert_eq!(sim.step(&mut fixed).unwrap().rho, Some(0.8));
+    let mut plain = from_spec("jacobi-1").unwrap();
+    assert_eq!(sim.step(&mut plain).unwrap().rho, None);
+}
