@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::charts::compare_charts;
 use crate::meta::Metadata;
-use crate::output::{create_result_dir, path_safe, scratch_dir};
+use crate::output::{OutputArgs, create_result_dir, path_safe, scratch_dir};
 use crate::plot::write_chart;
 use crate::report::{RunFigures, write_json};
 use crate::run::{SolverInfo, at_least_one, default_solver, parse_formulation, thread_pool};
@@ -54,18 +54,9 @@ pub struct CompareArgs {
     /// Artifact bound: the mean final distance of the particles from the reference run's (d).
     #[arg(long, default_value_t = 0.1)]
     pub max_deviation: f64,
-    /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
-    pub threads: Option<usize>,
-    /// Output directory; default: a new directory under results/runs/.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
+    /// Threads, output directory, --force, --quiet.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// A list of stop tolerances.
@@ -246,8 +237,8 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
     if let Some(r) = &args.reference {
         SolverInfo::build(r).context("--reference")?;
     }
-    let pool = thread_pool(args.threads)?;
-    let out = match &args.out {
+    let pool = thread_pool(args.output.threads)?;
+    let out = match &args.output.out {
         Some(o) => o.clone(),
         None => scratch_dir(
             &scenes
@@ -256,7 +247,7 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
             "compare",
         ),
     };
-    create_result_dir(&out, args.force)?;
+    create_result_dir(&out, args.output.force)?;
     let metadata = Metadata::collect(pool.current_num_threads());
     let bounds = Bounds {
         max_density_error: args.max_density_error,
@@ -267,7 +258,7 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
     let mut counter = Counter {
         done: 0,
         total,
-        quiet: args.quiet,
+        quiet: args.output.quiet,
     };
 
     let mut results = Vec::with_capacity(scenes.len());
@@ -277,7 +268,7 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         let scene_dir = PathBuf::from("runs").join(path_safe(&scene.name));
         std::fs::create_dir_all(out.join(&scene_dir))
             .with_context(|| format!("{}: cannot create", out.join(&scene_dir).display()))?;
-        if !args.quiet {
+        if !args.output.quiet {
             eprintln!(
                 "{}: {} fluid particles, {} solvers x {} tau values + reference, {} steps each",
                 scene.name,
@@ -359,7 +350,7 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         scenes: results,
     };
     let written = write_compare_reports(&out, &report)?;
-    if !args.quiet {
+    if !args.output.quiet {
         print!("{}", crate::table::table1_markdown(&report));
     }
     println!(
@@ -432,15 +423,9 @@ fn run_job(
     };
     let t = trial(
         job.world,
-        &TrialSpec {
-            solver: job.spec,
-            stop: Some(stop),
-            steps: args.steps,
-            warmup: args.warmup,
-            csv: Some(&out.join(&job.csv)),
-            label: &job.label,
-            quiet: counter.quiet,
-        },
+        &TrialSpec::new(job.spec, args.steps, args.warmup, &job.label, counter.quiet)
+            .with_csv(&out.join(&job.csv))
+            .with_stop(stop),
         pool,
     )?;
     counter.done += 1;

@@ -15,9 +15,9 @@ use serde::{Deserialize, Serialize};
 use crate::charts::convergence_charts;
 use crate::compare::{PAPER_SOLVERS, reference_solver, split_specs};
 use crate::meta::Metadata;
-use crate::output::{create_result_dir, scratch_dir, write_atomic};
+use crate::output::{OutputArgs, create_result_dir, scratch_dir};
 use crate::plot::write_chart;
-use crate::report::{status_name, write_json};
+use crate::report::{status_name, write_csv, write_json};
 use crate::run::{SolverInfo, at_least_one, thread_pool};
 use crate::simulate::RunStatus;
 use crate::trial::{TrialSpec, trial};
@@ -45,18 +45,9 @@ pub struct ConvergenceArgs {
     /// `K_max` of the reference fixed point.
     #[arg(long, default_value_t = 2000, value_parser = at_least_one)]
     pub reference_iterations: usize,
-    /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
-    pub threads: Option<usize>,
-    /// Output directory; default: a new directory under results/runs/.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
+    /// Threads, output directory, --force, --quiet.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// One outer iteration of a solver.
@@ -126,22 +117,17 @@ pub const CONVERGENCE_COLUMNS: &[&str] = &["solver", "iteration", "elapsed_ms", 
 /// Writes convergence.json, convergence.csv and the plots into `out`.
 pub fn write_convergence_reports(out: &Path, report: &ConvergenceReport) -> Result<()> {
     write_json(&out.join("convergence.json"), report)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(CONVERGENCE_COLUMNS)?;
-    for c in &report.curves {
-        for p in &c.points {
-            w.write_record([
+    let rows = report.curves.iter().flat_map(|c| {
+        c.points.iter().map(|p| {
+            vec![
                 c.solver.spec.clone(),
                 p.iteration.to_string(),
                 format!("{:.4}", p.elapsed_ms),
                 format!("{:e}", p.error_d),
-            ])?;
-        }
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| anyhow::anyhow!("convergence.csv: {e}"))?;
-    write_atomic(&out.join("convergence.csv"), &bytes)?;
+            ]
+        })
+    });
+    write_csv(&out.join("convergence.csv"), CONVERGENCE_COLUMNS, rows)?;
     for chart in convergence_charts(report) {
         write_chart(out, &chart)?;
     }
@@ -194,16 +180,17 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| reference_solver(scene.formulation).to_string());
     SolverInfo::build(&reference).context("--reference")?;
-    let pool = thread_pool(args.threads)?;
+    let pool = thread_pool(args.output.threads)?;
     let out = args
+        .output
         .out
         .clone()
         .unwrap_or_else(|| scratch_dir(&scene.name, "convergence"));
-    create_result_dir(&out, args.force)?;
+    create_result_dir(&out, args.output.force)?;
     let metadata = Metadata::collect(pool.current_num_threads());
     let world = World::build(&scene)?;
     let d = world.scheme.spacing();
-    if !args.quiet {
+    if !args.output.quiet {
         eprintln!(
             "{}: {} fluid particles; {} steps with {reference}, then the fixed point and {} solvers",
             scene.name,
@@ -214,15 +201,13 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
     }
     let lead = trial(
         &world,
-        &TrialSpec {
-            solver: &reference,
-            stop: None,
-            steps: args.step,
-            warmup: 0,
-            csv: None,
-            label: "to the studied step",
-            quiet: args.quiet,
-        },
+        &TrialSpec::new(
+            &reference,
+            args.step,
+            0,
+            "to the studied step",
+            args.output.quiet,
+        ),
         &pool,
     )?;
     if lead.outcome.status != RunStatus::Completed {
@@ -252,7 +237,7 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
         last_increment_d: record.stop_residual,
         status: status_name(record.status).to_string(),
     };
-    if !args.quiet {
+    if !args.output.quiet {
         eprintln!(
             "fixed point: {} outer iterations of {reference}, last increment {:.3e} d ({})",
             fixed_point.iterations, fixed_point.last_increment_d, fixed_point.status
@@ -283,7 +268,7 @@ pub fn convergence(args: &ConvergenceArgs) -> Result<()> {
             });
         })?;
         let message = record.err().map(|e| e.to_string());
-        if !args.quiet {
+        if !args.output.quiet {
             let last = points.last().map_or(f64::NAN, |p| p.error_d);
             eprintln!(
                 "  {spec}: {} iterations, error {last:.3e} d after {:.1} ms{}",

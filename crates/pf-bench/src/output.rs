@@ -5,6 +5,23 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
+/// The options every command that writes a result directory shares.
+#[derive(Clone, Debug, clap::Args)]
+pub struct OutputArgs {
+    /// Worker threads; default: every logical CPU.
+    #[arg(long, value_parser = crate::run::at_least_one)]
+    pub threads: Option<usize>,
+    /// Output directory; default: a new directory under results/runs/.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress output (and, for `run`, no summary).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
 /// Creates the result directory `dir`: it must not exist, or be empty, unless `force`.
 pub fn create_result_dir(dir: &Path, force: bool) -> Result<()> {
     if dir.exists() {

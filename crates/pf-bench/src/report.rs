@@ -226,6 +226,26 @@ impl RunFigures {
     }
 }
 
+/// Writes a CSV file atomically: the header, then the rows.
+pub fn write_csv(
+    path: &Path,
+    header: &[&str],
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> Result<()> {
+    let shown = path.display();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)
+        .with_context(|| format!("{shown}: cannot write"))?;
+    for row in rows {
+        w.write_record(&row)
+            .with_context(|| format!("{shown}: cannot write"))?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("{shown}: cannot write: {e}"))?;
+    crate::output::write_atomic(path, &bytes)
+}
+
 /// Writes any serialisable value as pretty JSON, atomically.
 pub fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
     let mut text = serde_json::to_vec_pretty(value).context("cannot serialise the report")?;

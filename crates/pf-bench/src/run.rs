@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::frames::{Frame, FrameFormat, frame_path};
 use crate::meta::{Metadata, peak_rss_mib};
-use crate::output::{create_result_dir, scratch_dir};
+use crate::output::{OutputArgs, create_result_dir, scratch_dir};
 use crate::render::{Framing, Gif, Picture, View, framing_of};
 use crate::report::{RunFigures, StepsCsv, write_json};
 use crate::simulate::{RunStatus, simulate};
@@ -42,9 +42,6 @@ pub struct RunArgs {
     /// Number of time steps; default: the scene's `steps`.
     #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
-    /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
-    pub threads: Option<usize>,
     /// Steps left out of the timing figures (they stay in steps.csv).
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
@@ -57,15 +54,9 @@ pub struct RunArgs {
     /// Write an animated GIF of the run (front view) to DIR/run.gif.
     #[arg(long)]
     pub gif: bool,
-    /// Output directory; default: a new directory under results/runs/.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
-    /// No progress bar and no summary on the terminal.
-    #[arg(long, short)]
-    pub quiet: bool,
+    /// Threads, output directory, --force, --quiet.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// Parses a count that must be at least 1.
@@ -192,12 +183,13 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         .unwrap_or_else(|| default_solver(scene.formulation).to_string());
     let (solver_info, mut solver) = SolverInfo::build(&spec)?;
     let steps = args.steps.unwrap_or(scene.steps);
-    let pool = thread_pool(args.threads)?;
+    let pool = thread_pool(args.output.threads)?;
     let out = args
+        .output
         .out
         .clone()
         .unwrap_or_else(|| scratch_dir(&scene.name, &solver_info.spec));
-    create_result_dir(&out, args.force)?;
+    create_result_dir(&out, args.output.force)?;
     let metadata = Metadata::collect(pool.current_num_threads());
 
     let built = std::time::Instant::now();
@@ -206,7 +198,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
     let mut stepper = pool.install(|| world.into_stepper());
     let build_s = built.elapsed().as_secs_f64();
     let (fluid_n, boundary_n) = (stepper.fluid().len(), stepper.boundary().len());
-    if !args.quiet {
+    if !args.output.quiet {
         eprintln!(
             "{}: {fluid_n} fluid and {boundary_n} boundary particles (built in {build_s:.2} s), solver {}, {} steps, {} threads",
             scene.name, solver_info.spec, steps, metadata.threads
@@ -215,8 +207,8 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
     let mut csv = StepsCsv::create(&out.join("steps.csv"))?;
     let gif_path = out.join("run.gif");
     let mut pictures = Pictures::new(args, &scene.name, &out, &gif_path, steps, &stepper)?;
-    let bar = progress(steps, args.quiet);
-    let plain_every = (!args.quiet && bar.is_hidden()).then(|| (steps / 10).max(1));
+    let bar = progress(steps, args.output.quiet);
+    let plain_every = (!args.output.quiet && bar.is_hidden()).then(|| (steps / 10).max(1));
 
     // Each step runs in the pool; the outputs (CSV, frames, GIF) are written from this thread.
     pictures.record(&stepper)?;
@@ -263,7 +255,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         scene: scene.resolved(),
     };
     write_json(&out.join("summary.json"), &summary)?;
-    if !args.quiet {
+    if !args.output.quiet {
         print_summary(&summary, &out);
     }
     if let Some(m) = message {

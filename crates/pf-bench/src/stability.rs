@@ -15,9 +15,9 @@ use serde::{Deserialize, Serialize};
 use crate::charts::stability_charts;
 use crate::compare::split_specs;
 use crate::meta::Metadata;
-use crate::output::{create_result_dir, path_safe, scratch_dir, write_atomic};
+use crate::output::{OutputArgs, create_result_dir, path_safe, scratch_dir, write_atomic};
 use crate::plot::write_chart;
-use crate::report::{RunFigures, write_json};
+use crate::report::{RunFigures, write_csv, write_json};
 use crate::run::{SolverInfo, at_least_one, thread_pool};
 use crate::simulate::{RunStatus, interrupted};
 use crate::trial::{TrialSpec, trial};
@@ -58,18 +58,9 @@ pub struct StabilityArgs {
     /// Largest share of steps at `K_max` of a stable run.
     #[arg(long, default_value_t = 0.25)]
     pub max_kmax_share: f64,
-    /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
-    pub threads: Option<usize>,
-    /// Output directory; default: a new directory under results/runs/.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
+    /// Threads, output directory, --force, --quiet.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// A run's verdict.
@@ -316,15 +307,7 @@ fn run_case(
     let label = format!("{} {formulation} {spec}", case.name);
     let t = trial(
         case.world,
-        &TrialSpec {
-            solver: spec,
-            stop: None,
-            steps: case.steps,
-            warmup: 0,
-            csv: Some(&out.join(&csv)),
-            label: &label,
-            quiet: args.quiet,
-        },
+        &TrialSpec::new(spec, case.steps, 0, &label, args.output.quiet).with_csv(&out.join(&csv)),
         pool,
     )?;
     let (verdict, reason, late, share) = judge(
@@ -335,7 +318,7 @@ fn run_case(
         bounds,
         case.blow_up_speed,
     );
-    if !args.quiet {
+    if !args.output.quiet {
         eprintln!(
             "{label}: {}{}",
             verdict.name(),
@@ -376,12 +359,13 @@ pub fn stability(args: &StabilityArgs) -> Result<()> {
         SolverInfo::build(spec).with_context(|| format!("--solvers '{spec}'"))?;
     }
     let formulations = parse_formulations(&args.formulations)?;
-    let pool = thread_pool(args.threads)?;
+    let pool = thread_pool(args.output.threads)?;
     let out = args
+        .output
         .out
         .clone()
         .unwrap_or_else(|| scratch_dir("stability", "suite"));
-    create_result_dir(&out, args.force)?;
+    create_result_dir(&out, args.output.force)?;
     let metadata = Metadata::collect(pool.current_num_threads());
     let bounds = StabilityBounds {
         max_density_error: args.max_density_error,
@@ -443,7 +427,7 @@ pub fn stability(args: &StabilityArgs) -> Result<()> {
         grid,
     };
     write_stability_reports(&out, &report)?;
-    if !args.quiet {
+    if !args.output.quiet {
         print!("{}", matrix_markdown(&report));
     }
     println!(
@@ -476,11 +460,9 @@ pub const STABILITY_COLUMNS: &[&str] = &[
 /// Writes stability.md, stability.csv, stability.json and the heat maps into `out`.
 pub fn write_stability_reports(out: &Path, report: &StabilityReport) -> Result<()> {
     write_json(&out.join("stability.json"), report)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(STABILITY_COLUMNS)?;
-    for r in report.results.iter().chain(&report.grid) {
+    let rows = report.results.iter().chain(&report.grid).map(|r| {
         let f = &r.figures;
-        w.write_record([
+        vec![
             r.case.clone(),
             r.formulation.clone(),
             r.solver.clone(),
@@ -498,12 +480,9 @@ pub fn write_stability_reports(out: &Path, report: &StabilityReport) -> Result<(
             format!("{:e}", f.max_speed_m_s),
             f.max_escaped.to_string(),
             format!("{:.3}", f.mean_ms_per_step),
-        ])?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| anyhow::anyhow!("stability.csv: {e}"))?;
-    write_atomic(&out.join("stability.csv"), &bytes)?;
+        ]
+    });
+    write_csv(&out.join("stability.csv"), STABILITY_COLUMNS, rows)?;
     write_atomic(
         &out.join("stability.md"),
         stability_markdown(report).as_bytes(),

@@ -12,9 +12,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::charts::sweep_charts;
 use crate::meta::Metadata;
-use crate::output::{create_result_dir, scratch_dir, write_atomic};
+use crate::output::{OutputArgs, create_result_dir, scratch_dir};
 use crate::plot::write_chart;
-use crate::report::{RunFigures, write_json};
+use crate::report::{RunFigures, write_csv, write_json};
 use crate::run::{SolverInfo, at_least_one, thread_pool};
 use crate::simulate::{RunStatus, interrupted};
 use crate::trial::{TrialSpec, trial};
@@ -36,18 +36,9 @@ pub struct SweepArgs {
     /// Steps left out of the timing figures.
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
-    /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
-    pub threads: Option<usize>,
-    /// Output directory; default: a new directory under results/runs/.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
+    /// Threads, output directory, --force, --quiet.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// Options of `pfbench tune-rho`.
@@ -275,33 +266,28 @@ pub const SWEEP_COLUMNS: &[&str] = &[
 /// Writes sweep.json, sweep.csv and the plots of a sweep into `out`.
 pub fn write_sweep_reports(out: &std::path::Path, report: &SweepReport) -> Result<()> {
     write_json(&out.join("sweep.json"), report)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(SWEEP_COLUMNS)?;
     let auto = report.auto.iter().map(|p| ("auto".to_string(), p));
-    for (rho, p) in report
+    let rows = report
         .points
         .iter()
         .map(|p| (p.rho.to_string(), p))
         .chain(auto)
-    {
-        let f = &p.figures;
-        w.write_record([
-            rho,
-            p.spec.clone(),
-            format!("{:?}", p.status).to_lowercase(),
-            format!("{:.4}", f.mean_ms_per_step),
-            format!("{:.4}", f.median_ms_per_step),
-            format!("{:.4}", f.outer_iterations_per_step),
-            f.steps_at_max_iterations.to_string(),
-            f.restarts.to_string(),
-            format!("{:e}", f.density_error_mean),
-            format!("{:e}", f.density_error_max),
-        ])?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| anyhow::anyhow!("sweep.csv: {e}"))?;
-    write_atomic(&out.join("sweep.csv"), &bytes)?;
+        .map(|(rho, p)| {
+            let f = &p.figures;
+            vec![
+                rho,
+                p.spec.clone(),
+                format!("{:?}", p.status).to_lowercase(),
+                format!("{:.4}", f.mean_ms_per_step),
+                format!("{:.4}", f.median_ms_per_step),
+                format!("{:.4}", f.outer_iterations_per_step),
+                f.steps_at_max_iterations.to_string(),
+                f.restarts.to_string(),
+                format!("{:e}", f.density_error_mean),
+                format!("{:e}", f.density_error_max),
+            ]
+        });
+    write_csv(&out.join("sweep.csv"), SWEEP_COLUMNS, rows)?;
     for chart in sweep_charts(report) {
         write_chart(out, &chart)?;
     }
@@ -322,15 +308,16 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
             Ok((rho, with_rho(&args.solver, rho)?))
         })
         .collect::<Result<_>>()?;
-    let pool = thread_pool(args.threads)?;
+    let pool = thread_pool(args.output.threads)?;
     let out = args
+        .output
         .out
         .clone()
         .unwrap_or_else(|| scratch_dir(&scene.name, "sweep-rho"));
-    create_result_dir(&out, args.force)?;
+    create_result_dir(&out, args.output.force)?;
     let metadata = Metadata::collect(pool.current_num_threads());
     let world = World::build(&scene)?;
-    if !args.quiet {
+    if !args.output.quiet {
         eprintln!(
             "{}: {} fluid particles, {} rho values, {} steps each",
             scene.name,
@@ -348,18 +335,11 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
         let label = format!("rho = {rho:.4}");
         let t = trial(
             &world,
-            &TrialSpec {
-                solver: spec,
-                stop: None,
-                steps: args.steps,
-                warmup: args.warmup,
-                csv: Some(&csv),
-                label: &label,
-                quiet: args.quiet,
-            },
+            &TrialSpec::new(spec, args.steps, args.warmup, &label, args.output.quiet)
+                .with_csv(&csv),
             &pool,
         )?;
-        if !args.quiet {
+        if !args.output.quiet {
             eprintln!(
                 "[{}/{}] {label}: {:?}, {:.2} ms/step, {:.2} outer it./step",
                 k + 1,
@@ -388,15 +368,14 @@ pub fn sweep_rho(args: &SweepArgs) -> Result<()> {
         let csv = out.join("runs").join("rho-auto").join("steps.csv");
         let t = trial(
             &world,
-            &TrialSpec {
-                solver: &spec,
-                stop: None,
-                steps: args.steps,
-                warmup: args.warmup,
-                csv: Some(&csv),
-                label: "rho = auto",
-                quiet: args.quiet,
-            },
+            &TrialSpec::new(
+                &spec,
+                args.steps,
+                args.warmup,
+                "rho = auto",
+                args.output.quiet,
+            )
+            .with_csv(&csv),
             &pool,
         )?;
         Some(SweepPoint {
@@ -472,15 +451,7 @@ fn probe_ratios(world: &World, args: &TuneArgs, pool: &rayon::ThreadPool) -> Res
     let base = unaccelerated(&args.solver);
     let mut t = trial(
         world,
-        &TrialSpec {
-            solver: &base,
-            stop: None,
-            steps: args.probe_steps,
-            warmup: 0,
-            csv: None,
-            label: "probe",
-            quiet: args.quiet,
-        },
+        &TrialSpec::new(&base, args.probe_steps, 0, "probe", args.quiet),
         pool,
     )?;
     if t.outcome.status != RunStatus::Completed {
@@ -543,15 +514,7 @@ pub fn tune_rho(args: &TuneArgs) -> Result<()> {
         let label = format!("rho = {rho:.4}");
         let t = trial(
             &world,
-            &TrialSpec {
-                solver: &spec,
-                stop: None,
-                steps: args.steps,
-                warmup: args.warmup,
-                csv: None,
-                label: &label,
-                quiet: args.quiet,
-            },
+            &TrialSpec::new(&spec, args.steps, args.warmup, &label, args.quiet),
             &pool,
         )?;
         wall += t.outcome.records.iter().map(|r| r.total_ms()).sum::<f64>() / 1e3;

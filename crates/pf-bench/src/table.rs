@@ -5,10 +5,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use crate::compare::{CompareReport, RunResult, SceneResult};
 use crate::output::write_atomic;
+use crate::report::write_csv;
 
 /// The columns of `table.csv`.
 pub const TABLE_COLUMNS: &[&str] = &[
@@ -99,27 +100,19 @@ fn csv_row(
 
 /// Writes `table.csv`: per scene the reference run, then every run.
 pub fn write_table_csv(path: &Path, report: &CompareReport) -> Result<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let shown = path.display();
-    w.write_record(TABLE_COLUMNS)
-        .with_context(|| format!("{shown}: cannot write"))?;
-    for scene in &report.scenes {
-        w.write_record(csv_row(report, scene, &scene.reference, "reference"))
-            .with_context(|| format!("{shown}: cannot write"))?;
-        for run in &scene.runs {
+    let rows = report.scenes.iter().flat_map(|scene| {
+        let reference = csv_row(report, scene, &scene.reference, "reference");
+        let runs = scene.runs.iter().map(move |run| {
             let role = if run.tau == scene.taus[0] {
                 "table"
             } else {
                 "tau"
             };
-            w.write_record(csv_row(report, scene, run, role))
-                .with_context(|| format!("{shown}: cannot write"))?;
-        }
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| anyhow::anyhow!("{shown}: cannot write: {e}"))?;
-    write_atomic(path, &bytes)
+            csv_row(report, scene, run, role)
+        });
+        std::iter::once(reference).chain(runs)
+    });
+    write_csv(path, TABLE_COLUMNS, rows)
 }
 
 /// The paper's Table 1: solvers as rows, scenes as columns, mean ms per step; the fastest

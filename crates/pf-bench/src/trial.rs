@@ -31,6 +31,37 @@ pub struct TrialSpec<'a> {
     pub quiet: bool,
 }
 
+impl<'a> TrialSpec<'a> {
+    /// `steps` steps of `solver` under the scene's stop rule, no steps.csv.
+    pub fn new(solver: &'a str, steps: usize, warmup: usize, label: &'a str, quiet: bool) -> Self {
+        Self {
+            solver,
+            stop: None,
+            steps,
+            warmup,
+            csv: None,
+            label,
+            quiet,
+        }
+    }
+
+    /// The same, writing its steps.csv to `path`.
+    pub fn with_csv(self, path: &'a Path) -> Self {
+        Self {
+            csv: Some(path),
+            ..self
+        }
+    }
+
+    /// The same, under another stop rule.
+    pub fn with_stop(self, stop: StopRule) -> Self {
+        Self {
+            stop: Some(stop),
+            ..self
+        }
+    }
+}
+
 /// A finished trial.
 pub struct Trial {
     /// The solver as resolved.
