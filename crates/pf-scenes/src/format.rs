@@ -115,6 +115,10 @@ pub struct Scene {
     /// The directory OBJ paths are relative to (the scene file's; not part of the format).
     #[serde(skip)]
     pub base_dir: Option<std::path::PathBuf>,
+    /// Where the scene came from (its file), for errors found while building it (not part of
+    /// the format).
+    #[serde(skip)]
+    pub origin: String,
 }
 
 fn one() -> f64 {

@@ -21,7 +21,7 @@ use std::path::Path;
 /// Parses and validates a scene from JSON text; `origin` names the source in errors.
 pub fn parse(text: &str, origin: &str) -> Result<Scene, SceneError> {
     let mut de = serde_json::Deserializer::from_str(text);
-    let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+    let mut scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         SceneError::from_json(origin, &path, e.into_inner())
     })?;
@@ -31,6 +31,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Scene, SceneError> {
         field,
         message,
     })?;
+    scene.origin = origin.to_string();
     Ok(scene)
 }
 

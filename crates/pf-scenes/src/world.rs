@@ -107,7 +107,7 @@ impl World {
                 let inside = lattice.iter().filter(|p| o.inside(p)).count();
                 if inside > 0 {
                     return Err(SceneError::Invalid {
-                        origin: format!("scene '{}'", scene.name),
+                        origin: scene.origin.clone(),
                         field: format!("fluid_blocks[{k}]"),
                         message: format!(
                             "overlaps obstacles[{j}] ({inside} lattice points inside it)"
