@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job (`pfbench compare` without a scene: the built-in small dam break, the paper's
 # six solvers, tau 1e-3, 1e-2 and 1e-4, a reference run), kept under results/compare_small/.
-# On a 2-core machine: about 1.5 minutes.
+# On a 2-core machine: about a minute.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p pf-bench

@@ -4,8 +4,8 @@
 # the error-against-time plots), a reference run per scene (the exact diagonal solve at
 # tau = 1e-5), 2 threads. Writes results/table1/ (table.md, table.csv, table.json, runs/,
 # plots). SCENES="..." runs a subset, OUT=DIR writes elsewhere.
-# On a 2-core machine: about 60 minutes (most of it the 298k scene and the references,
-# which hit K_max in most steps).
+# On a 2-core machine: 41 minutes (most of it the 298k scene and the references, which
+# hit K_max in most steps).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p pf-bench
