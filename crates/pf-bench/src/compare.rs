@@ -479,12 +479,9 @@ fn judge(done: Done, reference: Option<&[Vec3]>, world: &World, bounds: &Bounds)
     }
     let f = &r.figures;
     let mut artifacts = Vec::new();
-    match r.status {
-        RunStatus::Completed => {}
-        _ => artifacts.push(r.message.clone().unwrap_or_else(|| "ended early".into())),
-    }
-    if let Some(step) = f.first_non_finite_step {
-        artifacts.push(format!("NaN from step {step}"));
+    // A NaN or a blow-up ends the run (status diverged), its message naming the step.
+    if r.status != RunStatus::Completed {
+        artifacts.push(r.message.clone().unwrap_or_else(|| "ended early".into()));
     }
     if let Some(step) = f.first_escape_step {
         artifacts.push(format!(

@@ -1,11 +1,9 @@
 //! `pfbench run`: one simulation of a scene with one solver, with a progress bar, a printed
 //! summary, `steps.csv` written as the run goes and `summary.json` at the end.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use indicatif::{ProgressBar, ProgressStyle};
 use pf_core::{Solver, Stepper, Vec3};
 use pf_scenes::format::FormulationSpec;
 use pf_scenes::{Scene, World};
@@ -16,7 +14,7 @@ use crate::meta::{Metadata, peak_rss_mib};
 use crate::output::{OutputArgs, create_result_dir, scratch_dir};
 use crate::render::{Framing, Gif, Picture, View, framing_of};
 use crate::report::{RunFigures, StepsCsv, write_json};
-use crate::simulate::{RunStatus, simulate};
+use crate::simulate::{RunStatus, simulate, step_bar};
 
 /// The solver used when neither `--solver` nor the scene names one: the exact diagonal solve
 /// for `selection`, Jacobi-preconditioned CG for `centered` (any size, no factor in memory).
@@ -156,20 +154,6 @@ pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         .context("cannot start the worker threads")
 }
 
-fn progress(steps: usize, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(steps as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:30} {pos}/{len} steps  {msg}  [{elapsed_precise}, eta {eta}]",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar
-}
-
 /// Runs `pfbench run`; returns the run's status.
 pub fn run(args: &RunArgs) -> Result<RunStatus> {
     let (mut scene, scene_file) = load_scene(args.scene.as_deref())?;
@@ -207,7 +191,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
     let mut csv = StepsCsv::create(&out.join("steps.csv"))?;
     let gif_path = out.join("run.gif");
     let mut pictures = Pictures::new(args, &scene.name, &out, &gif_path, steps, &stepper)?;
-    let bar = progress(steps, args.output.quiet);
+    let bar = step_bar(steps, args.output.quiet);
     let plain_every = (!args.output.quiet && bar.is_hidden()).then(|| (steps / 10).max(1));
 
     // Each step runs in the pool; the outputs (CSV, frames, GIF) are written from this thread.

@@ -2,9 +2,11 @@
 //! steps inside a thread pool, stopping at a solver failure, a diverged step or Ctrl-C, each
 //! record handed to the caller as it comes.
 
+use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
 use pf_core::{Solver, StepRecord, StepStatus, Stepper};
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +22,22 @@ pub enum RunStatus {
     Failed,
     /// Ctrl-C (SIGINT) stopped the run after the steps done.
     Interrupted,
+}
+
+/// A progress bar over `steps` steps on stderr (hidden when `quiet` or stderr is not a
+/// terminal); its message is set by the caller.
+pub fn step_bar(steps: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(steps as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} steps  {msg}  [{elapsed_precise}, eta {eta}]",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);

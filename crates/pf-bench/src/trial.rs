@@ -1,17 +1,15 @@
 //! One run of an experiment: a solver from a built world's start state, with an optional
 //! stop rule of its own, its `steps.csv` written as it goes and a progress bar on a terminal.
 
-use std::io::IsTerminal;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use pf_core::{Stepper, StopRule};
 use pf_scenes::World;
 
 use crate::report::{RunFigures, StepsCsv};
 use crate::run::SolverInfo;
-use crate::simulate::{Outcome, simulate};
+use crate::simulate::{Outcome, simulate, step_bar};
 
 /// What a trial runs.
 pub struct TrialSpec<'a> {
@@ -76,19 +74,6 @@ pub struct Trial {
     pub stepper: Stepper,
 }
 
-fn bar(steps: usize, quiet: bool, label: &str) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(steps as u64);
-    bar.set_style(
-        ProgressStyle::with_template("  {bar:30} {pos}/{len} steps  {msg}  [{elapsed_precise}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message(label.to_string());
-    bar
-}
-
 /// Runs `spec` from `world`'s start state in `pool`.
 pub fn trial(world: &World, spec: &TrialSpec, pool: &rayon::ThreadPool) -> Result<Trial> {
     let (info, mut solver) = SolverInfo::build(spec.solver)?;
@@ -108,7 +93,8 @@ pub fn trial(world: &World, spec: &TrialSpec, pool: &rayon::ThreadPool) -> Resul
         }
         None => None,
     };
-    let progress = bar(spec.steps, spec.quiet, spec.label);
+    let progress = step_bar(spec.steps, spec.quiet);
+    progress.set_message(spec.label.to_string());
     let outcome = simulate(&mut stepper, &mut solver, spec.steps, pool, |r, _| {
         if let Some(csv) = csv.as_mut() {
             csv.push(r)?;
