@@ -8,7 +8,7 @@ use std::path::Path;
 
 use criterion::{BatchSize, Criterion, criterion_group};
 use pf_core::constraint::{ConstraintSet, Projections};
-use pf_core::neighbours::{NeighbourSearch, Neighbours};
+use pf_core::neighbours::sorted_neighbours;
 use pf_core::system::SystemBuffers;
 use pf_core::{Aabb, CubicSpline, Formulation, GlobalSystem, Stepper, Vec3};
 
@@ -32,15 +32,17 @@ fn stepper(name: &str, steps: usize) -> Stepper {
 fn neighbour_search(c: &mut Criterion) {
     let sim = stepper("dam_break_30k", 0);
     let support = sim.scheme().support();
-    let (fluid, boundary) = (&sim.fluid().x, &sim.boundary().x);
-    let domain = Aabb::around(boundary)
-        .and_then(|b| Aabb::around(fluid).map(|f| b.union(&f)))
+    let (mut fluid, mut boundary) = (sim.fluid().x.clone(), sim.boundary().x.clone());
+    let domain = Aabb::around(&boundary)
+        .and_then(|b| Aabb::around(&fluid).map(|f| b.union(&f)))
         .expect("particles")
         .expanded(support);
-    let mut search = NeighbourSearch::new(&domain, support, boundary);
-    let mut out = Neighbours::default();
+    let (mut search, mut out, _) = sorted_neighbours(&domain, support, &mut fluid, &mut boundary);
     c.bench_function("neighbour_search/dam_break_30k", |b| {
-        b.iter(|| search.search(fluid, boundary, &mut out))
+        b.iter(|| {
+            search.sort_fluid(&fluid);
+            search.search(&fluid, &boundary, &mut out)
+        })
     });
 }
 

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use pf_core::{Solver, Stepper, Vec3};
+use pf_core::{Solver, Stepper, StopRule, Vec3};
 use pf_scenes::format::FormulationSpec;
 use pf_scenes::{Scene, World};
 use serde::{Deserialize, Serialize};
@@ -40,6 +40,10 @@ pub struct RunArgs {
     /// Number of time steps; default: the scene's `steps`.
     #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
+    /// Exactly this many outer local/global passes per step, bypassing the scene's stop rule
+    /// (tau = 0, K_max = PASSES), for a fixed cost per step; recorded in summary.json.
+    #[arg(long, value_parser = at_least_one)]
+    pub passes: Option<usize>,
     /// Steps left out of the timing figures (they stay in steps.csv).
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
@@ -85,6 +89,8 @@ struct Summary<'a> {
     scene_name: &'a str,
     scene_file: Option<String>,
     solver: SolverInfo,
+    /// `--passes`: fixed outer passes per step (the stop rule bypassed), if given.
+    fixed_passes: Option<usize>,
     fluid_particles: usize,
     boundary_particles: usize,
     build_s: f64,
@@ -180,12 +186,21 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
     let world = World::build(&scene)?;
     // Building includes the core's set-up: boundary psi and the boundary grid.
     let mut stepper = pool.install(|| world.into_stepper());
+    if let Some(passes) = args.passes {
+        stepper.set_stop(StopRule::fixed_passes(passes));
+    }
     let build_s = built.elapsed().as_secs_f64();
     let (fluid_n, boundary_n) = (stepper.fluid().len(), stepper.boundary().len());
     if !args.output.quiet {
         eprintln!(
-            "{}: {fluid_n} fluid and {boundary_n} boundary particles (built in {build_s:.2} s), solver {}, {} steps, {} threads",
-            scene.name, solver_info.spec, steps, metadata.threads
+            "{}: {fluid_n} fluid and {boundary_n} boundary particles (built in {build_s:.2} s), solver {}, {} steps, {} threads{}",
+            scene.name,
+            solver_info.spec,
+            steps,
+            metadata.threads,
+            args.passes.map_or(String::new(), |p| format!(
+                ", {p} outer passes per step (stop rule bypassed)"
+            ))
         );
     }
     let mut csv = StepsCsv::create(&out.join("steps.csv"))?;
@@ -230,6 +245,7 @@ pub fn run(args: &RunArgs) -> Result<RunStatus> {
         scene_name: &scene.name,
         scene_file,
         solver: solver_info,
+        fixed_passes: args.passes,
         fluid_particles: fluid_n,
         boundary_particles: boundary_n,
         build_s,

@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use crate::neighbours::{Csr, Neighbours, neighbours_within};
+use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::{CubicSpline, Vec3};
 
 /// Density of fluid particle `i` at positions `x`, from its fixed neighbourhood.
@@ -51,18 +51,25 @@ pub fn densities(
     );
 }
 
-/// Akinci `psi_b = rho0 / sum_{b'} W_bb'` for every boundary particle (DESIGN 2).
-pub fn boundary_psi(boundary_x: &[Vec3], rest_density: f64, kernel: &CubicSpline) -> Vec<f64> {
-    let nb: Csr = neighbours_within(boundary_x, kernel.support());
+/// Akinci `psi_b = rho0 / sum_{b'} W_bb'` (b included) for every boundary particle
+/// (DESIGN 2), the boundary at `boundary_x` sorted into `search` (no list is stored).
+pub fn boundary_psi(
+    search: &NeighbourSearch,
+    boundary_x: &[Vec3],
+    rest_density: f64,
+    kernel: &CubicSpline,
+) -> Vec<f64> {
     (0..boundary_x.len())
         .into_par_iter()
         .map(|b| {
             let xb = boundary_x[b];
-            let sum: f64 = kernel.w_zero()
-                + nb.row(b)
+            let mut sum = 0.0;
+            search.for_each_boundary_run(&xb, |run| {
+                sum += boundary_x[run]
                     .iter()
-                    .map(|&c| kernel.w((xb - boundary_x[c as usize]).norm()))
+                    .map(|xc| kernel.w((xb - xc).norm()))
                     .sum::<f64>();
+            });
             rest_density / sum
         })
         .collect()
@@ -77,19 +84,36 @@ mod tests {
         // A boundary particle in a regular layer sees exactly rest density from its layer.
         let r = 0.025;
         let kernel = CubicSpline::new(4.0 * r);
-        let pts: Vec<Vec3> = (0..21)
+        let mut pts: Vec<Vec3> = (0..21)
             .flat_map(|i| (0..21).map(move |k| Vec3::new(i as f64 * r, 0.0, k as f64 * r)))
             .collect();
-        let psi = boundary_psi(&pts, 1000.0, &kernel);
-        let centre = 10 * 21 + 10;
-        let nb = neighbours_within(&pts, kernel.support());
-        let rho: f64 = psi[centre] * kernel.w_zero()
-            + nb.row(centre)
-                .iter()
-                .map(|&c| psi[centre] * kernel.w((pts[centre] - pts[c as usize]).norm()))
-                .sum::<f64>();
+        let domain = crate::Aabb::around(&pts)
+            .unwrap()
+            .expanded(kernel.support());
+        let (search, _, _) =
+            crate::neighbours::sorted_neighbours(&domain, kernel.support(), &mut vec![], &mut pts);
+        let psi = boundary_psi(&search, &pts, 1000.0, &kernel);
+        let brute = |b: usize| -> f64 {
+            1000.0
+                / pts
+                    .iter()
+                    .map(|c| kernel.w((pts[b] - c).norm()))
+                    .sum::<f64>()
+        };
+        for (b, psi_b) in psi.iter().enumerate() {
+            assert!((psi_b - brute(b)).abs() < 1e-12 * brute(b));
+        }
+        let centre = pts
+            .iter()
+            .position(|p| (p - Vec3::new(10.0 * r, 0.0, 10.0 * r)).norm() < 1e-12)
+            .unwrap();
+        let rho: f64 = pts
+            .iter()
+            .map(|c| psi[centre] * kernel.w((pts[centre] - c).norm()))
+            .sum();
         assert!((rho - 1000.0).abs() < 1e-9);
-        // Edge particles have fewer neighbours and so a larger psi.
-        assert!(psi[0] > psi[centre]);
+        // Corner particles have fewer neighbours and so a larger psi.
+        let corner = pts.iter().position(|p| p.norm() < 1e-12).unwrap();
+        assert!(psi[corner] > psi[centre]);
     }
 }

@@ -1,7 +1,9 @@
 //! The uniform neighbour grid (DESIGN 2): cells of size `H` over a fixed domain box, and a
-//! counting sort of particles by cell. Points outside the domain are clamped into the border
+//! counting sort of particles by cell (in Morton order of the cells). Points outside the domain are clamped into the border
 //! cells; clamping is 1-Lipschitz per axis, so two points closer than `H` still land in
 //! adjacent cells and no neighbour is lost (escaped particles only cost time).
+
+use rayon::prelude::*;
 
 use crate::{Aabb, Vec3};
 
@@ -51,64 +53,73 @@ impl GridGeometry {
         c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
     }
 
-    /// The linear index ranges (x runs) of the 3x3x3 block of cells around cell `c`, clamped
-    /// to the grid; calls `f` with each contiguous x run.
+    /// Calls `f` with the linear index of every cell of the 3x3x3 block around cell `c`
+    /// (clamped to the grid).
     #[inline]
-    pub fn for_each_neighbour_run(&self, c: [usize; 3], mut f: impl FnMut(std::ops::Range<usize>)) {
+    pub fn for_each_neighbour_cell(&self, c: [usize; 3], mut f: impl FnMut(usize)) {
         let lo = |a: usize| c[a].saturating_sub(1);
         let hi = |a: usize| (c[a] + 1).min(self.dims[a] - 1);
         for z in lo(2)..=hi(2) {
             for y in lo(1)..=hi(1) {
                 let row = self.linear([0, y, z]);
-                f(row + lo(0)..row + hi(0) + 1);
+                (row + lo(0)..=row + hi(0)).for_each(&mut f);
             }
         }
     }
 }
 
-/// Particles counting-sorted by cell: the particles of cell `c` are
-/// `order[start[c]..start[c + 1]]`, in increasing particle index.
+/// Points counting-sorted by the rank of their cell along the Morton curve (see `morton`):
+/// after [`CellIndex::sort`], the points of the cell of rank `r` are the slots
+/// `start[r]..start[r + 1]` of the sorted order, so a cell's points are contiguous in memory
+/// and the cells of a neighbourhood are visited in increasing slot order.
 #[derive(Clone, Debug, Default)]
 pub struct CellIndex {
     start: Vec<u32>,
-    order: Vec<u32>,
-    cell_of: Vec<u32>,
+    key: Vec<u32>,
     cursor: Vec<u32>,
 }
 
 impl CellIndex {
-    /// Sorts `points` into the cells of `geometry`, reusing this index's buffers.
-    pub fn rebuild(&mut self, geometry: &GridGeometry, points: &[Vec3]) {
+    /// Sorts `points` by `ranks[cell]` (ties keep their order), reusing this index's buffers:
+    /// `order[k]` is the point that goes to slot `k`.
+    pub fn sort(
+        &mut self,
+        geometry: &GridGeometry,
+        ranks: &[u32],
+        points: &[Vec3],
+        order: &mut Vec<u32>,
+    ) {
         let cells = geometry.cell_count();
+        debug_assert_eq!(ranks.len(), cells);
+        self.key.clear();
+        self.key.par_extend(
+            points
+                .par_iter()
+                .map(|p| ranks[geometry.linear(geometry.cell_coords(p))]),
+        );
         self.start.clear();
         self.start.resize(cells + 1, 0);
-        self.cell_of.clear();
-        self.cell_of.extend(
-            points
-                .iter()
-                .map(|p| geometry.linear(geometry.cell_coords(p)) as u32),
-        );
-        for &c in &self.cell_of {
-            self.start[c as usize + 1] += 1;
+        for &r in &self.key {
+            self.start[r as usize + 1] += 1;
         }
-        for c in 0..cells {
-            self.start[c + 1] += self.start[c];
+        for r in 0..cells {
+            self.start[r + 1] += self.start[r];
         }
-        self.order.clear();
-        self.order.resize(points.len(), 0);
         self.cursor.clear();
         self.cursor.extend_from_slice(&self.start[..cells]);
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut self.cursor[c as usize];
-            self.order[*slot as usize] = i as u32;
+        order.clear();
+        order.resize(points.len(), 0);
+        for (i, &r) in self.key.iter().enumerate() {
+            let slot = &mut self.cursor[r as usize];
+            order[*slot as usize] = i as u32;
             *slot += 1;
         }
     }
 
-    /// The particles in a range of cells, in cell order.
+    /// The slots of the cell of rank `rank` in the sorted order.
     #[inline]
-    pub fn particles_in(&self, cells: std::ops::Range<usize>) -> &[u32] {
-        &self.order[self.start[cells.start] as usize..self.start[cells.end] as usize]
+    pub fn slots(&self, rank: u32) -> std::ops::Range<u32> {
+        self.start[rank as usize]..self.start[rank as usize + 1]
     }
 }
 
@@ -125,17 +136,25 @@ mod tests {
     }
 
     #[test]
-    fn counting_sort_groups_by_cell_in_index_order() {
+    fn counting_sort_groups_by_cell_rank_keeping_ties_in_order() {
         let g = GridGeometry::new(&Aabb::new(Vec3::zeros(), Vec3::repeat(1.0)), 0.5);
         let pts = [
             Vec3::new(0.9, 0.1, 0.1),
             Vec3::new(0.1, 0.1, 0.1),
             Vec3::new(0.8, 0.2, 0.1),
+            Vec3::new(0.1, 0.9, 0.1),
         ];
-        let mut idx = CellIndex::default();
-        idx.rebuild(&g, &pts);
-        assert_eq!(idx.particles_in(0..1), &[1]);
-        assert_eq!(idx.particles_in(1..2), &[0, 2]);
-        assert_eq!(idx.particles_in(0..g.cell_count()).len(), 3);
+        // Ranks of the 2 x 2 x 2 cells: the cell (1, 0, 0) first, then (0, 1, 0), then (0, 0, 0).
+        let mut ranks = vec![7u32; g.cell_count()];
+        ranks[g.linear([1, 0, 0])] = 0;
+        ranks[g.linear([0, 1, 0])] = 1;
+        ranks[g.linear([0, 0, 0])] = 2;
+        let (mut idx, mut order) = (CellIndex::default(), Vec::new());
+        idx.sort(&g, &ranks, &pts, &mut order);
+        assert_eq!(order, [0, 2, 3, 1]);
+        assert_eq!(idx.slots(0), 0..2);
+        assert_eq!(idx.slots(1), 2..3);
+        assert_eq!(idx.slots(2), 3..4);
+        assert_eq!(idx.slots(3), 4..4);
     }
 }

@@ -1,7 +1,6 @@
-//! Morton (Z-curve) ordering of the fluid particles by grid cell, for cache locality of the
-//! neighbour loops. The order is a permutation; stable ids travel with the particles.
+//! Morton (Z-curve) ordering of the grid cells, for cache locality of the neighbour loops:
+//! the neighbour search keeps the particles sorted by it (stable ids travel with them).
 
-use crate::Vec3;
 use crate::grid::GridGeometry;
 
 /// Spreads the low 21 bits of `v` to every third bit.
@@ -19,16 +18,19 @@ pub fn morton_code(c: [usize; 3]) -> u64 {
     spread(c[0] as u64) | spread(c[1] as u64) << 1 | spread(c[2] as u64) << 2
 }
 
-/// The permutation that sorts `points` along the Z curve of their cells (ties keep their
-/// current order, so the result is deterministic).
-pub fn morton_order(geometry: &GridGeometry, points: &[Vec3]) -> Vec<u32> {
-    let mut keyed: Vec<(u64, u32)> = points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (morton_code(geometry.cell_coords(p)), i as u32))
+/// The rank of every cell of `geometry` (by linear index) along the Z curve: sorting
+/// particles by it puts the particles of nearby cells at nearby memory slots.
+pub fn cell_ranks(geometry: &GridGeometry) -> Vec<u32> {
+    let [nx, ny, _] = geometry.dims();
+    let mut cells: Vec<(u64, u32)> = (0..geometry.cell_count())
+        .map(|c| (morton_code([c % nx, c / nx % ny, c / (nx * ny)]), c as u32))
         .collect();
-    keyed.sort_unstable();
-    keyed.into_iter().map(|(_, i)| i).collect()
+    cells.sort_unstable();
+    let mut ranks = vec![0; cells.len()];
+    for (rank, &(_, c)) in cells.iter().enumerate() {
+        ranks[c as usize] = rank as u32;
+    }
+    ranks
 }
 
 #[cfg(test)]
@@ -42,5 +44,16 @@ mod tests {
         assert_eq!(morton_code([0, 0, 1]), 4);
         assert_eq!(morton_code([3, 3, 3]), 63);
         assert_eq!(morton_code([2, 0, 0]), 8);
+    }
+
+    #[test]
+    fn cell_ranks_follow_the_z_curve() {
+        let g = GridGeometry::new(
+            &crate::Aabb::new(crate::Vec3::zeros(), crate::Vec3::new(0.25, 0.15, 0.05)),
+            0.1,
+        );
+        assert_eq!(g.dims(), [3, 2, 1]);
+        // Codes by linear index (x fastest): 0 1 8 | 2 3 10.
+        assert_eq!(cell_ranks(&g), [0, 1, 4, 2, 3, 5]);
     }
 }

@@ -1,11 +1,13 @@
 //! Neighbour search (DESIGN 2): compact CSR lists of the fluid neighbours (self excluded) and
 //! the boundary neighbours of every fluid particle within the support `H`, built from the
-//! counting-sorted grids. The boundary grid is built once per scene. Each list is sorted by
-//! index, so the result does not depend on the thread count.
+//! counting-sorted grids. The boundary is sorted into its grid once per scene, the fluid at
+//! every step. Each list is sorted by index, so the result does not depend on the thread
+//! count.
 
 use rayon::prelude::*;
 
 use crate::grid::{CellIndex, GridGeometry};
+use crate::morton::cell_ranks;
 use crate::{Aabb, Vec3};
 
 /// Particles per parallel work item of the searches.
@@ -48,34 +50,6 @@ impl Csr {
     #[inline]
     pub fn count(&self, i: usize) -> usize {
         (self.offsets[i + 1] - self.offsets[i]) as usize
-    }
-
-    /// Builds the rows in parallel chunks from a per-row producer that appends to a buffer.
-    fn build(&mut self, rows: usize, fill: impl Fn(usize, &mut Vec<u32>) + Sync) {
-        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..rows.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut counts = Vec::with_capacity(CHUNK);
-                let mut indices = Vec::with_capacity(CHUNK * 48);
-                for i in c * CHUNK..((c + 1) * CHUNK).min(rows) {
-                    let before = indices.len();
-                    fill(i, &mut indices);
-                    indices[before..].sort_unstable();
-                    counts.push((indices.len() - before) as u32);
-                }
-                (counts, indices)
-            })
-            .collect();
-        self.offsets.clear();
-        self.offsets.push(0);
-        self.indices.clear();
-        for (counts, indices) in &chunks {
-            for &n in counts {
-                let last = *self.offsets.last().unwrap_or(&0);
-                self.offsets.push(last + n);
-            }
-            self.indices.extend_from_slice(indices);
-        }
     }
 }
 
@@ -130,30 +104,92 @@ impl Neighbours {
     }
 }
 
-/// The grid-based neighbour search of one scene: fixed domain and cell size, the boundary
-/// sorted once, the fluid sorted again at every search.
+/// The rows of one chunk of fluid particles, kept between searches so that a warm search
+/// does not allocate.
+#[derive(Clone, Debug, Default)]
+struct ChunkRows {
+    fluid_counts: Vec<u32>,
+    fluid: Vec<u32>,
+    boundary_counts: Vec<u32>,
+    boundary: Vec<u32>,
+}
+
+/// Up to 27 slot ranges of the cells around a point, ascending, adjacent ones merged.
+#[derive(Clone, Copy)]
+struct Runs {
+    runs: [(u32, u32); 27],
+    len: usize,
+}
+
+impl Runs {
+    /// No runs.
+    const EMPTY: Self = Self {
+        runs: [(0, 0); 27],
+        len: 0,
+    };
+
+    /// The non-empty slot ranges of the cells of ranks `ranks` in `cells`.
+    fn of(cells: &CellIndex, ranks: &mut [u32]) -> Self {
+        ranks.sort_unstable();
+        let mut out = Self::EMPTY;
+        for &r in ranks.iter() {
+            let slots = cells.slots(r);
+            if slots.is_empty() {
+                continue;
+            }
+            match out.len {
+                n if n > 0 && out.runs[n - 1].1 == slots.start => out.runs[n - 1].1 = slots.end,
+                n => {
+                    out.runs[n] = (slots.start, slots.end);
+                    out.len += 1;
+                }
+            }
+        }
+        out
+    }
+
+    fn iter(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.runs[..self.len]
+            .iter()
+            .map(|&(a, b)| a as usize..b as usize)
+    }
+}
+
+/// The grid-based neighbour search of one scene: a fixed domain and cell size `H`, cells
+/// ranked along the Morton curve, the boundary sorted into it once and the fluid at every
+/// step. Both particle sets must be kept in the sorted order this search gives
+/// ([`NeighbourSearch::sort_fluid`], [`NeighbourSearch::sort_boundary`]): the points of a
+/// cell are then contiguous, the 27 cells around a particle are a few contiguous runs of
+/// memory read in increasing order, and every list comes out sorted without a sort.
 #[derive(Clone, Debug)]
 pub struct NeighbourSearch {
     geometry: GridGeometry,
     radius: f64,
+    ranks: Vec<u32>,
     fluid_cells: CellIndex,
     boundary_cells: CellIndex,
+    order: Vec<u32>,
+    chunks: Vec<ChunkRows>,
     cursor: Vec<u32>,
 }
 
 impl NeighbourSearch {
-    /// A search of radius `radius` (the kernel support H) over `domain`; sorts the boundary.
-    pub fn new(domain: &Aabb, radius: f64, boundary: &[Vec3]) -> Self {
+    /// A search of radius `radius` (the kernel support H) over `domain`, with no boundary.
+    pub fn new(domain: &Aabb, radius: f64) -> Self {
         let geometry = GridGeometry::new(domain, radius);
-        let mut boundary_cells = CellIndex::default();
-        boundary_cells.rebuild(&geometry, boundary);
-        Self {
+        let ranks = cell_ranks(&geometry);
+        let mut search = Self {
             geometry,
             radius,
+            ranks,
             fluid_cells: CellIndex::default(),
-            boundary_cells,
+            boundary_cells: CellIndex::default(),
+            order: Vec::new(),
+            chunks: Vec::new(),
             cursor: Vec::new(),
-        }
+        };
+        search.sort_boundary(&[]);
+        search
     }
 
     /// The grid geometry (cell size H).
@@ -161,59 +197,169 @@ impl NeighbourSearch {
         &self.geometry
     }
 
-    /// Finds all fluid and boundary neighbours of every fluid particle at `fluid`.
+    /// Sorts the fluid by cell: returns `order`, where slot `k` of the sorted fluid takes the
+    /// particle at `order[k]`. The next [`NeighbourSearch::search`] needs the fluid in that
+    /// order.
+    pub fn sort_fluid(&mut self, fluid: &[Vec3]) -> &[u32] {
+        self.fluid_cells
+            .sort(&self.geometry, &self.ranks, fluid, &mut self.order);
+        &self.order
+    }
+
+    /// Sorts the boundary by cell, as [`NeighbourSearch::sort_fluid`] does the fluid; every
+    /// later search needs the boundary in that order.
+    pub fn sort_boundary(&mut self, boundary: &[Vec3]) -> &[u32] {
+        self.boundary_cells
+            .sort(&self.geometry, &self.ranks, boundary, &mut self.order);
+        &self.order
+    }
+
+    /// The slot runs of the cells around `p` in `cells`.
+    #[inline]
+    fn runs(&self, cells: &CellIndex, p: &Vec3) -> Runs {
+        let mut ranks = [0u32; 27];
+        let mut n = 0;
+        self.geometry
+            .for_each_neighbour_cell(self.geometry.cell_coords(p), |c| {
+                ranks[n] = self.ranks[c];
+                n += 1;
+            });
+        Runs::of(cells, &mut ranks[..n])
+    }
+
+    /// Calls `f` with each run of sorted boundary slots in the cells around `p`: every
+    /// boundary particle within `H` of `p` is in one of them.
+    pub fn for_each_boundary_run(&self, p: &Vec3, f: impl FnMut(std::ops::Range<usize>)) {
+        self.runs(&self.boundary_cells, p).iter().for_each(f);
+    }
+
+    /// Finds all fluid and boundary neighbours of every fluid particle, the fluid at `fluid`
+    /// (sorted by the last [`NeighbourSearch::sort_fluid`]) and the boundary at `boundary`
+    /// (sorted by [`NeighbourSearch::sort_boundary`]).
     pub fn search(&mut self, fluid: &[Vec3], boundary: &[Vec3], out: &mut Neighbours) {
-        self.fluid_cells.rebuild(&self.geometry, fluid);
+        let n = fluid.len();
+        self.chunks
+            .resize_with(n.div_ceil(CHUNK), ChunkRows::default);
         let r2 = self.radius * self.radius;
-        let (geometry, fluid_cells, boundary_cells) =
-            (&self.geometry, &self.fluid_cells, &self.boundary_cells);
-        out.fluid.build(fluid.len(), |i, list| {
-            let xi = fluid[i];
-            geometry.for_each_neighbour_run(geometry.cell_coords(&xi), |cells| {
-                for &j in fluid_cells.particles_in(cells) {
-                    if j as usize != i && (fluid[j as usize] - xi).norm_squared() < r2 {
-                        list.push(j);
-                    }
+        let mut chunks = std::mem::take(&mut self.chunks);
+        let this = &*self;
+        chunks.par_iter_mut().enumerate().for_each(|(c, rows)| {
+            let ChunkRows {
+                fluid_counts: fc,
+                fluid: fl,
+                boundary_counts: bc,
+                boundary: bl,
+            } = rows;
+            for v in [&mut *fc, &mut *fl, &mut *bc, &mut *bl] {
+                v.clear();
+            }
+            let mut cell = usize::MAX;
+            let (mut fluid_runs, mut boundary_runs) = (Runs::EMPTY, Runs::EMPTY);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let xi = fluid[i];
+                // Sorted particles of one cell follow each other: their runs are shared.
+                let here = this.geometry.linear(this.geometry.cell_coords(&xi));
+                if here != cell {
+                    cell = here;
+                    fluid_runs = this.runs(&this.fluid_cells, &xi);
+                    boundary_runs = this.runs(&this.boundary_cells, &xi);
                 }
-            });
+                fc.push(push_within(fl, fluid, &fluid_runs, &xi, r2, i));
+                bc.push(push_within(
+                    bl,
+                    boundary,
+                    &boundary_runs,
+                    &xi,
+                    r2,
+                    usize::MAX,
+                ));
+            }
         });
-        out.boundary.build(fluid.len(), |i, list| {
-            let xi = fluid[i];
-            geometry.for_each_neighbour_run(geometry.cell_coords(&xi), |cells| {
-                for &b in boundary_cells.particles_in(cells) {
-                    if (boundary[b as usize] - xi).norm_squared() < r2 {
-                        list.push(b);
-                    }
-                }
-            });
-        });
+        concatenate(&chunks, |r| (&r.fluid_counts, &r.fluid), &mut out.fluid);
+        concatenate(
+            &chunks,
+            |r| (&r.boundary_counts, &r.boundary),
+            &mut out.boundary,
+        );
+        self.chunks = chunks;
         out.compute_mirror(&mut self.cursor);
     }
 }
 
-/// Neighbours of every point of `points` among `others` within `radius` (excluding `i` itself
-/// when `others` is `points`), on the grid: used for the boundary's own `psi` sums.
-pub fn neighbours_within(points: &[Vec3], radius: f64) -> Csr {
-    let mut csr = Csr::default();
-    let Some(domain) = Aabb::around(points) else {
-        csr.offsets.push(0);
-        return csr;
+/// Appends to `list` the slots `j != skip` of `runs` whose point lies closer than
+/// `sqrt(r2)` to `p`, in slot order; returns how many. Branch-free: every candidate is
+/// written and the end only advances for a hit (a hit is a coin toss for the predictor).
+#[inline]
+fn push_within(
+    list: &mut Vec<u32>,
+    points: &[Vec3],
+    runs: &Runs,
+    p: &Vec3,
+    r2: f64,
+    skip: usize,
+) -> u32 {
+    let before = list.len();
+    let candidates: usize = runs.iter().map(|r| r.len()).sum();
+    list.resize(before + candidates, 0);
+    let mut end = before;
+    for run in runs.iter() {
+        for (j, q) in (run.start..).zip(&points[run]) {
+            list[end] = j as u32;
+            end += usize::from((q - p).norm_squared() < r2 && j != skip);
+        }
+    }
+    list.truncate(end);
+    (end - before) as u32
+}
+
+/// Joins the rows of the chunks (counts and indices, picked by `rows`) into `out`, copying
+/// the indices in parallel.
+fn concatenate(
+    chunks: &[ChunkRows],
+    rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>) + Sync,
+    out: &mut Csr,
+) {
+    out.offsets.clear();
+    out.offsets.push(0);
+    for chunk in chunks {
+        for &count in rows(chunk).0 {
+            let last = *out.offsets.last().unwrap_or(&0);
+            out.offsets.push(last + count);
+        }
+    }
+    let total = *out.offsets.last().unwrap_or(&0) as usize;
+    out.indices.resize(total, 0);
+    let mut parts = Vec::with_capacity(chunks.len());
+    let mut rest = out.indices.as_mut_slice();
+    for chunk in chunks {
+        let (part, tail) = rest.split_at_mut(rows(chunk).1.len());
+        parts.push((part, rows(chunk).1));
+        rest = tail;
+    }
+    parts
+        .into_par_iter()
+        .for_each(|(part, src)| part.copy_from_slice(src));
+}
+
+/// Sorts `fluid` and `boundary` into a search over `domain` with radius `radius` and finds
+/// their neighbourhoods; returns the search, the lists and the fluid's order (slot `k` took
+/// the particle at `order[k]`).
+pub fn sorted_neighbours(
+    domain: &Aabb,
+    radius: f64,
+    fluid: &mut Vec<Vec3>,
+    boundary: &mut Vec<Vec3>,
+) -> (NeighbourSearch, Neighbours, Vec<u32>) {
+    let mut search = NeighbourSearch::new(domain, radius);
+    let permute = |points: &mut Vec<Vec3>, order: &[u32]| {
+        *points = order.iter().map(|&i| points[i as usize]).collect();
     };
-    let geometry = GridGeometry::new(&domain, radius);
-    let mut cells = CellIndex::default();
-    cells.rebuild(&geometry, points);
-    let r2 = radius * radius;
-    csr.build(points.len(), |i, list| {
-        let xi = points[i];
-        geometry.for_each_neighbour_run(geometry.cell_coords(&xi), |run| {
-            for &j in cells.particles_in(run) {
-                if j as usize != i && (points[j as usize] - xi).norm_squared() < r2 {
-                    list.push(j);
-                }
-            }
-        });
-    });
-    csr
+    permute(boundary, search.sort_boundary(boundary));
+    let order = search.sort_fluid(fluid).to_vec();
+    permute(fluid, &order);
+    let mut nb = Neighbours::default();
+    search.search(fluid, boundary, &mut nb);
+    (search, nb, order)
 }
 
 #[cfg(test)]
@@ -246,11 +392,23 @@ mod tests {
 
     fn check(fluid: &[Vec3], boundary: &[Vec3], r: f64) {
         let domain = Aabb::new(Vec3::repeat(-0.2), Vec3::repeat(1.2));
-        let mut search = NeighbourSearch::new(&domain, r, boundary);
-        let mut nb = Neighbours::default();
-        search.search(fluid, boundary, &mut nb);
+        let (mut sorted_fluid, mut sorted_boundary) = (fluid.to_vec(), boundary.to_vec());
+        let (mut search, mut nb, order) =
+            sorted_neighbours(&domain, r, &mut sorted_fluid, &mut sorted_boundary);
+        let (fluid, boundary) = (&sorted_fluid, &sorted_boundary);
+        let mut seen = order.clone();
+        seen.sort_unstable();
+        assert!(seen.iter().enumerate().all(|(k, &i)| k == i as usize));
         assert_eq!(rows(&nb.fluid), brute_force(fluid, fluid, r, true));
         assert_eq!(rows(&nb.boundary), brute_force(fluid, boundary, r, false));
+        // A second search of the same points reuses the buffers and gives the same lists.
+        let again = nb.clone();
+        search.sort_fluid(fluid);
+        search.search(fluid, boundary, &mut nb);
+        assert_eq!(
+            (nb.fluid.clone(), nb.boundary.clone()),
+            (again.fluid, again.boundary)
+        );
         for i in 0..nb.len() {
             for e in nb.fluid.range(i) {
                 let back = nb.mirror[e] as usize;
@@ -306,15 +464,5 @@ mod tests {
         check(&[Vec3::repeat(0.5)], &[Vec3::repeat(0.55)], 0.1);
         check(&[], &[Vec3::repeat(0.55)], 0.1);
         check(&[], &[], 0.1);
-        assert_eq!(neighbours_within(&[], 0.1).rows(), 0);
-    }
-
-    #[test]
-    fn neighbours_within_matches_brute_force() {
-        let pts = random_points(500, 13, 1.0);
-        assert_eq!(
-            rows(&neighbours_within(&pts, 0.12)),
-            brute_force(&pts, &pts, 0.12, true)
-        );
     }
 }

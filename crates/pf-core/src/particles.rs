@@ -1,6 +1,8 @@
 //! Particle sets: the fluid (positions, velocities and a stable id per particle, stored as
 //! tight vectors) and the fixed Akinci boundary (positions and `psi`, DESIGN 2).
 
+use rayon::prelude::*;
+
 use crate::Vec3;
 
 /// An axis-aligned box.
@@ -43,7 +45,7 @@ impl Aabb {
     }
 }
 
-/// The fluid particles, in their current memory order (see `morton`); `id` maps each slot to
+/// The fluid particles, in their current memory order (sorted by grid cell, see `neighbours`); `id` maps each slot to
 /// the particle's stable id, the index it had when the scene was built.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Fluid {
@@ -91,12 +93,22 @@ impl Fluid {
         out
     }
 
-    /// Reorders every array by `order` (slot `k` takes the particle at `order[k]`).
-    pub fn permute(&mut self, order: &[u32]) {
-        self.x = order.iter().map(|&i| self.x[i as usize]).collect();
-        self.v = order.iter().map(|&i| self.v[i as usize]).collect();
-        self.id = order.iter().map(|&i| self.id[i as usize]).collect();
+    /// Reorders every array by `order` (slot `k` takes the particle at `order[k]`), with
+    /// `vectors` and `ids` as scratch.
+    pub fn permute(&mut self, order: &[u32], vectors: &mut Vec<Vec3>, ids: &mut Vec<u32>) {
+        permute(&mut self.x, order, vectors);
+        permute(&mut self.v, order, vectors);
+        permute(&mut self.id, order, ids);
     }
+}
+
+/// Reorders `values` by `order` (slot `k` takes `values[order[k]]`), gathering into `scratch`
+/// and swapping, so that warm buffers are reused.
+pub fn permute<T: Copy + Send + Sync>(values: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+    debug_assert_eq!(values.len(), order.len());
+    scratch.clear();
+    scratch.par_extend(order.par_iter().map(|&i| values[i as usize]));
+    std::mem::swap(values, scratch);
 }
 
 /// Fixed boundary particles with their Akinci weights `psi_b = rho0 / sum_b' W_bb'` (DESIGN 2).

@@ -14,9 +14,9 @@ use rayon::prelude::*;
 use crate::constraint::{ConstraintSet, LocalProjection, Projections};
 use crate::density::{boundary_psi, densities};
 use crate::metrics::{StageTimer, StepRecord, StepStatus};
-use crate::morton::morton_order;
 use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::parallel::{deterministic_sum, max_and_finite};
+use crate::particles::permute;
 use crate::solver::{SolveError, Solver};
 use crate::system::{Formulation, GlobalSystem, SystemBuffers};
 use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
@@ -33,6 +33,17 @@ pub struct StopRule {
     pub tau: f64,
     /// `K_max`, the cap on outer iterations per step.
     pub max_iterations: usize,
+}
+
+impl StopRule {
+    /// Exactly `passes` outer local/global iterations per step: `tau = 0` never stops early,
+    /// so `K_max = passes` ends every step (a fixed cost per step, as in a reference setting).
+    pub fn fixed_passes(passes: usize) -> Self {
+        Self {
+            tau: 0.0,
+            max_iterations: passes,
+        }
+    }
 }
 
 /// How the time step size is chosen.
@@ -72,8 +83,6 @@ pub struct Scheme {
     pub time_step: TimeStepControl,
     /// XSPH viscosity coefficient (0 for none).
     pub viscosity: f64,
-    /// Reorder the fluid along the Morton curve every this many steps (0: never).
-    pub reorder_interval: usize,
     /// The container; fluid outside it counts as escaped.
     pub container: Option<Aabb>,
 }
@@ -116,6 +125,7 @@ struct Work {
     rhs: Vec<Vec3>,
     projections: Projections,
     density: Vec<f64>,
+    ids: Vec<u32>,
     system: SystemBuffers,
 }
 
@@ -147,16 +157,14 @@ pub struct Stepper {
 }
 
 impl Stepper {
-    /// A simulation of `fluid` inside the fixed boundary particles at `boundary_x`; computes
-    /// the boundary's `psi` and sorts it into its grid once.
-    pub fn new(scheme: Scheme, fluid: Fluid, boundary_x: Vec<Vec3>) -> Self {
+    /// A simulation of `fluid` inside the fixed boundary particles at `boundary_x`; sorts the
+    /// boundary into its grid once (its order changes) and computes its `psi`.
+    pub fn new(scheme: Scheme, fluid: Fluid, mut boundary_x: Vec<Vec3>) -> Self {
         let kernel = CubicSpline::new(scheme.support());
-        let psi = boundary_psi(&boundary_x, scheme.rest_density, &kernel);
-        let boundary = Boundary { x: boundary_x, psi };
         let boxes = [
             scheme.container,
             Aabb::around(&fluid.x),
-            Aabb::around(&boundary.x),
+            Aabb::around(&boundary_x),
         ];
         let domain = boxes
             .into_iter()
@@ -164,7 +172,11 @@ impl Stepper {
             .reduce(|a, b| a.union(&b))
             .unwrap_or(Aabb::new(Vec3::zeros(), Vec3::zeros()))
             .expanded(scheme.support());
-        let search = NeighbourSearch::new(&domain, scheme.support(), &boundary.x);
+        let mut search = NeighbourSearch::new(&domain, scheme.support());
+        let order = search.sort_boundary(&boundary_x).to_vec();
+        permute(&mut boundary_x, &order, &mut Vec::new());
+        let psi = boundary_psi(&search, &boundary_x, scheme.rest_density, &kernel);
+        let boundary = Boundary { x: boundary_x, psi };
         Self {
             scheme,
             kernel,
@@ -201,7 +213,7 @@ impl Stepper {
         &self.fluid
     }
 
-    /// The boundary particles.
+    /// The boundary particles (in the order of their grid cells).
     pub fn boundary(&self) -> &Boundary {
         &self.boundary
     }
@@ -258,9 +270,11 @@ impl Stepper {
         let [mut neighbour_t, mut local_t, mut global_t, mut other_t] = [StageTimer::default(); 4];
         other_t.time(|| self.prepare_targets(h));
         neighbour_t.time(|| {
+            self.sort_fluid();
             self.search
                 .search(&self.work.positions, &self.boundary.x, &mut self.neighbours)
         });
+        other_t.time(|| self.start_iterates());
 
         let mass = self.scheme.particle_mass();
         let weight = h * h * self.scheme.stiffness;
@@ -378,25 +392,37 @@ impl Stepper {
         })
     }
 
-    /// Reorders the fluid along the Morton curve when due, then sets the inertial target
-    /// `s = x + h v + h^2 g` (gravity's only entry) and the start iterates `X(0) = X(-1) = s`,
-    /// as displacements from `x`.
+    /// Sets the inertial target `s = x + h v + h^2 g` (gravity's only entry) as the
+    /// displacement `s - x`, and the predicted positions `s`.
     fn prepare_targets(&mut self, h: f64) {
-        let every = self.scheme.reorder_interval;
-        if every > 0 && self.steps.is_multiple_of(every) {
-            let order = morton_order(self.search.geometry(), &self.fluid.x);
-            self.fluid.permute(&order);
-        }
         let g = self.scheme.gravity * (h * h);
         let w = &mut self.work;
         w.target.clear();
         w.target
             .par_extend(self.fluid.v.par_iter().map(|v| v * h + g));
+        absolute(&self.fluid.x, &w.target, &mut w.positions);
+    }
+
+    /// Sorts the fluid by the grid cell of its predicted position (the neighbour search's
+    /// order), carrying the state and this step's target with it.
+    fn sort_fluid(&mut self) {
+        let order = self.search.sort_fluid(&self.work.positions);
+        if order.iter().enumerate().all(|(k, &i)| k == i as usize) {
+            return;
+        }
+        let w = &mut self.work;
+        self.fluid.permute(order, &mut w.next, &mut w.ids);
+        permute(&mut w.target, order, &mut w.next);
+        permute(&mut w.positions, order, &mut w.next);
+    }
+
+    /// The start iterates `X(0) = X(-1) = s`, as displacements from `x`.
+    fn start_iterates(&mut self) {
+        let w = &mut self.work;
         for buffer in [&mut w.previous, &mut w.current, &mut w.next, &mut w.rhs] {
             buffer.clear();
             buffer.extend_from_slice(&w.target);
         }
-        absolute(&self.fluid.x, &w.target, &mut w.positions);
     }
 
     /// `v = D / h`, `x = x + D`, then XSPH viscosity; returns the mean and max density

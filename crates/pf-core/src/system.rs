@@ -363,21 +363,19 @@ impl GlobalSolver for DiagonalSolve {
 mod tests {
     use super::*;
     use crate::Aabb;
-    use crate::neighbours::NeighbourSearch;
+    use crate::neighbours::sorted_neighbours;
 
     /// A jittered lattice cluster and its neighbourhoods.
     fn cluster() -> (Vec<Vec3>, Neighbours) {
         let mut rng = crate::random::Sequence::new(12345);
-        let x: Vec<Vec3> = (0..343)
+        let mut x: Vec<Vec3> = (0..343)
             .map(|k| {
                 let lattice = Vec3::new((k % 7) as f64, (k / 7 % 7) as f64, (k / 49) as f64) * 0.05;
                 lattice + rng.signed_vec() * 0.01
             })
             .collect();
         let domain = Aabb::around(&x).unwrap().expanded(0.1);
-        let mut search = NeighbourSearch::new(&domain, 0.1, &[]);
-        let mut nb = Neighbours::default();
-        search.search(&x, &[], &mut nb);
+        let (_, nb, _) = sorted_neighbours(&domain, 0.1, &mut x, &mut Vec::new());
         (x, nb)
     }
 

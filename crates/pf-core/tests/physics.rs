@@ -22,7 +22,6 @@ fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
         stop,
         time_step: TimeStepControl::Fixed(0.002),
         viscosity: 0.0,
-        reorder_interval: 10,
         container: None,
     }
 }

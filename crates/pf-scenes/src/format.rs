@@ -30,8 +30,6 @@ pub mod defaults {
     pub const PROJECTION_EPSILON: f64 = 1e-6;
     /// `viscosity` (XSPH coefficient; 0 = none).
     pub const VISCOSITY: f64 = 0.0;
-    /// `reorder_interval` (steps between Morton reorderings; 0 = never).
-    pub const REORDER_INTERVAL: usize = 10;
     /// `steps`.
     pub const STEPS: usize = 100;
 }
@@ -47,9 +45,6 @@ fn stiffness() -> f64 {
 }
 fn viscosity() -> f64 {
     defaults::VISCOSITY
-}
-fn reorder_interval() -> usize {
-    defaults::REORDER_INTERVAL
 }
 fn steps() -> usize {
     defaults::STEPS
@@ -103,9 +98,6 @@ pub struct Scene {
     /// XSPH viscosity coefficient.
     #[serde(default = "viscosity")]
     pub viscosity: f64,
-    /// Steps between Morton reorderings of the fluid (0: never).
-    #[serde(default = "reorder_interval")]
-    pub reorder_interval: usize,
     /// Number of steps `pfbench run` does unless `--steps` says otherwise.
     #[serde(default = "steps")]
     pub steps: usize,

@@ -180,7 +180,6 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
         },
         time_step,
         viscosity: scene.viscosity,
-        reorder_interval: scene.reorder_interval,
         container: scene
             .container
             .map(|c| Aabb::new(Vec3::from(c.min), Vec3::from(c.max))),
