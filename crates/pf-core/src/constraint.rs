@@ -34,13 +34,30 @@ pub struct LocalProjection {
 
 /// The projected positions of every constraint, kept as displacements from the iterate they
 /// were projected from: `P_i[i] = X_i + own[i]`, and for the edge `e` from i to neighbour j,
-/// `P_i[j] = X_j + neighbour[e]`.
+/// `P_i[j] = X_j + neighbour[e]`. An inactive constraint (`C_i = 0`, most of them) moves
+/// nothing: its `own` is `None` and its row of `neighbour` is not written, so a pass costs
+/// memory traffic only for the constraints that act.
 #[derive(Clone, Debug, Default)]
 pub struct Projections {
-    /// Displacement of each constraint's own particle.
-    pub own: Vec<Vec3>,
-    /// Displacement of each neighbour in each constraint, aligned with the fluid CSR edges.
+    /// Displacement of each constraint's own particle; `None` for an inactive constraint.
+    pub own: Vec<Option<Vec3>>,
+    /// Displacement of each neighbour in each constraint, aligned with the fluid CSR edges;
+    /// read only for active constraints.
     pub neighbour: Vec<Vec3>,
+}
+
+impl Projections {
+    /// Whether constraint `i` moved its particles.
+    #[inline]
+    pub fn active(&self, i: usize) -> bool {
+        self.own[i].is_some()
+    }
+
+    /// `P_i[i] - X_i`.
+    #[inline]
+    pub fn own_move(&self, i: usize) -> Vec3 {
+        self.own[i].unwrap_or_else(Vec3::zeros)
+    }
 }
 
 /// The fixed data a local step reads.
@@ -62,7 +79,7 @@ pub struct ConstraintSet<'a> {
 impl ConstraintSet<'_> {
     /// Projects every constraint of the iterate `x` (the local step), in parallel.
     pub fn project(&self, params: &LocalProjection, x: &[Vec3], out: &mut Projections) {
-        out.own.resize(x.len(), Vec3::zeros());
+        out.own.resize(x.len(), None);
         out.neighbour
             .resize(self.neighbours.fluid.edges(), Vec3::zeros());
         for_each_row_mut(
@@ -74,59 +91,86 @@ impl ConstraintSet<'_> {
         );
     }
 
-    /// Projects constraint `i`: writes the displacements of i (`own`) and of its neighbours
-    /// (`disp`), using `grad` as scratch.
+    /// `rho` at `pi` with the boundary neighbours `boundary` and the fluid neighbours `fluid`,
+    /// the k-th of them (particle j) at `neighbour(k, j)` (DESIGN 2's density sum).
+    #[inline]
+    fn density_at(
+        &self,
+        pi: &Vec3,
+        fluid: &[u32],
+        boundary: &[u32],
+        neighbour: impl Fn(usize, usize) -> Vec3,
+    ) -> f64 {
+        let fluid_sum: f64 = fluid
+            .iter()
+            .enumerate()
+            .map(|(k, &j)| self.kernel.w((pi - neighbour(k, j as usize)).norm()))
+            .sum();
+        let boundary_sum: f64 = boundary
+            .iter()
+            .map(|&b| {
+                let b = b as usize;
+                self.psi[b] * self.kernel.w((pi - self.boundary_x[b]).norm())
+            })
+            .sum();
+        self.mass * (self.kernel.w_zero() + fluid_sum) + boundary_sum
+    }
+
+    /// Projects constraint `i`: writes the displacements of i (`own`, `None` when inactive)
+    /// and, when active, of its neighbours (`disp`), using `grad` as scratch.
     fn project_one(
         &self,
         params: &LocalProjection,
         i: usize,
         x: &[Vec3],
-        own: &mut Vec3,
+        own: &mut Option<Vec3>,
         disp: &mut [Vec3],
         grad: &mut Vec<Vec3>,
     ) {
         let nb = self.neighbours;
         let fluid = nb.fluid.row(i);
         let boundary = nb.boundary.row(i);
-        *own = Vec3::zeros();
-        disp.fill(Vec3::zeros());
-        grad.clear();
-        grad.resize(fluid.len(), Vec3::zeros());
+        *own = None;
         let scale = |j: usize| match params.relaxation {
             Relaxation::None => 1.0,
             Relaxation::NeighborCount => nb.constraints_of(j) as f64,
         };
         let volume = self.mass / self.rest_density;
         let xi = x[i];
-        for _ in 0..params.max_iterations {
-            let pi = xi + *own;
-            let mut rho = self.mass * self.kernel.w_zero();
-            let mut grad_i = Vec3::zeros();
-            for (k, &j) in fluid.iter().enumerate() {
-                let (w, gw) = self
-                    .kernel
-                    .value_and_grad(&(pi - (x[j as usize] + disp[k])));
-                rho += self.mass * w;
-                grad[k] = -volume * gw;
-                grad_i += volume * gw;
-            }
-            for &b in boundary {
-                let psi = self.psi[b as usize];
-                let (w, gw) = self
-                    .kernel
-                    .value_and_grad(&(pi - self.boundary_x[b as usize]));
-                rho += psi * w;
-                grad_i += (psi / self.rest_density) * gw;
-            }
+        // Most constraints are inactive: their density alone decides, without gradients.
+        let mut rho = self.density_at(&xi, fluid, boundary, |_, j| x[j]);
+        for update in 1..=params.max_iterations {
             let c = (rho / self.rest_density - 1.0).max(0.0);
             if c <= params.tolerance {
                 return;
             }
-            let norm2 = grad_i.norm_squared() + grad.iter().map(|g| g.norm_squared()).sum::<f64>();
-            let lambda = -c / (norm2 + params.epsilon);
+            let own = own.get_or_insert_with(|| {
+                disp.fill(Vec3::zeros());
+                grad.resize(fluid.len(), Vec3::zeros());
+                Vec3::zeros()
+            });
+            // grad_j C = -(m/rho0) grad W_ij for a neighbour, and minus their sum (with the
+            // boundary's psi/rho0 weights) for i itself.
+            let pi = xi + *own;
+            let mut grad_i = Vec3::zeros();
+            let mut norm2 = 0.0;
+            for ((&j, d), g) in fluid.iter().zip(disp.iter()).zip(grad.iter_mut()) {
+                let gw = self.kernel.grad(&(pi - (x[j as usize] + d)));
+                *g = -volume * gw;
+                norm2 += g.norm_squared();
+                grad_i += volume * gw;
+            }
+            for &b in boundary {
+                let gw = self.kernel.grad(&(pi - self.boundary_x[b as usize]));
+                grad_i += (self.psi[b as usize] / self.rest_density) * gw;
+            }
+            let lambda = -c / (grad_i.norm_squared() + norm2 + params.epsilon);
             *own += (lambda * scale(i)) * grad_i;
-            for (k, &j) in fluid.iter().enumerate() {
-                disp[k] += (lambda * scale(j as usize)) * grad[k];
+            for ((&j, d), g) in fluid.iter().zip(disp.iter_mut()).zip(grad.iter()) {
+                *d += (lambda * scale(j as usize)) * g;
+            }
+            if update < params.max_iterations {
+                rho = self.density_at(&(xi + *own), fluid, boundary, |k, j| x[j] + disp[k]);
             }
         }
     }

@@ -165,8 +165,8 @@ impl<'a> GlobalSystem<'a> {
         out.clear();
         out.par_extend((0..x.len()).into_par_iter().map(|i| {
             let mut sum = x[i] + nb.fluid.row(i).iter().map(|&k| x[k as usize]).sum::<Vec3>();
-            if let Some(p) = extra {
-                sum += p.own[i] + nb.fluid.range(i).map(|e| p.neighbour[e]).sum::<Vec3>();
+            if let Some((p, own)) = extra.and_then(|p| p.own[i].map(|own| (p, own))) {
+                sum += own + nb.fluid.range(i).map(|e| p.neighbour[e]).sum::<Vec3>();
             }
             sum * self.buffers.inv_members[i]
         }));
@@ -221,14 +221,16 @@ impl<'a> GlobalSystem<'a> {
     /// displacements from the step's start positions `x0`: the result is then `b - A x0`.
     pub fn rhs(&self, s: &[Vec3], x: &[Vec3], proj: &Projections, out: &mut [Vec3]) {
         let nb = self.neighbours;
-        // sum_{i: j in S_i} P_i[j] = n_j x_j + own_j + sum of the mirrored neighbour moves.
+        // sum_{i: j in S_i} P_i[j] = n_j x_j + own_j + the mirrored moves of the active
+        // constraints j is in.
         let projected = |j: usize| -> Vec3 {
             let from_neighbours: Vec3 = nb
                 .fluid
                 .range(j)
+                .filter(|&e| proj.active(nb.fluid.indices[e] as usize))
                 .map(|e| proj.neighbour[nb.mirror[e] as usize])
                 .sum();
-            x[j] * nb.constraints_of(j) as f64 + proj.own[j] + from_neighbours
+            x[j] * nb.constraints_of(j) as f64 + proj.own_move(j) + from_neighbours
         };
         match self.formulation {
             Formulation::Selection => out.par_iter_mut().enumerate().for_each(|(j, o)| {
@@ -417,8 +419,8 @@ mod tests {
         let (x, nb) = cluster();
         let s: Vec<Vec3> = x.iter().map(|p| p + Vec3::new(0.0, -0.01, 0.003)).collect();
         let proj = Projections {
-            own: vec![Vec3::zeros(); x.len()],
-            neighbour: vec![Vec3::zeros(); nb.fluid.edges()],
+            own: vec![None; x.len()],
+            neighbour: vec![Vec3::repeat(f64::NAN); nb.fluid.edges()],
         };
         for formulation in [Formulation::Selection, Formulation::Centered] {
             let sys = GlobalSystem::new(formulation, 0.2, 0.1, &nb, &[], SystemBuffers::default());
@@ -451,7 +453,7 @@ mod tests {
         let expected: Vec3 = x.iter().map(|p| p * 0.1).sum();
         assert!((total - expected).norm() < 1e-11);
         let proj = Projections {
-            own: x.iter().map(|p| p * 0.01).collect(),
+            own: x.iter().map(|p| Some(p * 0.01)).collect(),
             neighbour: (0..nb.fluid.edges())
                 .map(|e| Vec3::repeat(1e-3 * (e % 7) as f64))
                 .collect(),
