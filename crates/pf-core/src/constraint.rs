@@ -5,8 +5,10 @@
 //! `C <= tolerance` or `max_iterations` updates; `s_j = 1` (plain) or `s_j = n_j`
 //! (SPlisHSPlasH's relaxation). Boundary particles contribute to density but never move.
 
-use crate::neighbours::Neighbours;
-use crate::parallel::for_each_row_mut;
+use rayon::prelude::*;
+
+use crate::neighbours::{Csr, Neighbours};
+use crate::parallel::ROW_CHUNK;
 use crate::{CubicSpline, Vec3};
 
 /// The step scale `s_j` of the local projection.
@@ -33,20 +35,41 @@ pub struct LocalProjection {
 }
 
 /// The projected positions of every constraint, kept as displacements from the iterate they
-/// were projected from: `P_i[i] = X_i + own[i]`, and for the edge `e` from i to neighbour j,
-/// `P_i[j] = X_j + neighbour[e]`. An inactive constraint (`C_i = 0`, most of them) moves
-/// nothing: its `own` is `None` and its row of `neighbour` is not written, so a pass costs
-/// memory traffic only for the constraints that act.
+/// were projected from: `P_i[i] = X_i + own[i]`, and for the k-th fluid neighbour j of i,
+/// `P_i[j] = X_j + neighbour_move(i, k)`. An inactive constraint (`C_i = 0`, most of them)
+/// moves nothing and stores nothing: only the active constraints' neighbour moves are kept,
+/// row after row, in one buffer per chunk of [`ROW_CHUNK`] constraints, so memory and traffic
+/// follow the number of active constraints, not the number of neighbour pairs.
 #[derive(Clone, Debug, Default)]
 pub struct Projections {
     /// Displacement of each constraint's own particle; `None` for an inactive constraint.
     pub own: Vec<Option<Vec3>>,
-    /// Displacement of each neighbour in each constraint, aligned with the fluid CSR edges;
-    /// read only for active constraints.
-    pub neighbour: Vec<Vec3>,
+    /// Where each active constraint's neighbour moves start in its chunk's buffer.
+    start: Vec<u32>,
+    /// The neighbour moves of the active constraints of each chunk.
+    moves: Vec<Vec<Vec3>>,
 }
 
 impl Projections {
+    /// Projections from every constraint's own move and per-edge neighbour moves aligned
+    /// with `fluid` (for tests and benches; the local step writes them directly).
+    pub fn from_edges(own: Vec<Option<Vec3>>, fluid: &Csr, per_edge: &[Vec3]) -> Self {
+        let mut out = Self {
+            start: vec![0; own.len()],
+            moves: vec![Vec::new(); own.len().div_ceil(ROW_CHUNK)],
+            own,
+        };
+        for i in 0..out.own.len() {
+            if !out.active(i) {
+                continue;
+            }
+            let buffer = &mut out.moves[i / ROW_CHUNK];
+            out.start[i] = buffer.len() as u32;
+            buffer.extend_from_slice(&per_edge[fluid.range(i)]);
+        }
+        out
+    }
+
     /// Whether constraint `i` moved its particles.
     #[inline]
     pub fn active(&self, i: usize) -> bool {
@@ -57,6 +80,19 @@ impl Projections {
     #[inline]
     pub fn own_move(&self, i: usize) -> Vec3 {
         self.own[i].unwrap_or_else(Vec3::zeros)
+    }
+
+    /// `P_i[j] - X_j` for the k-th fluid neighbour j of the active constraint `i`.
+    #[inline]
+    pub fn neighbour_move(&self, i: usize, k: usize) -> Vec3 {
+        self.moves[i / ROW_CHUNK][self.start[i] as usize + k]
+    }
+
+    /// The moves of the `count` fluid neighbours of the active constraint `i`.
+    #[inline]
+    pub fn neighbour_moves(&self, i: usize, count: usize) -> &[Vec3] {
+        let start = self.start[i] as usize;
+        &self.moves[i / ROW_CHUNK][start..start + count]
     }
 }
 
@@ -77,18 +113,25 @@ pub struct ConstraintSet<'a> {
 }
 
 impl ConstraintSet<'_> {
-    /// Projects every constraint of the iterate `x` (the local step), in parallel.
+    /// Projects every constraint of the iterate `x` (the local step), in parallel chunks of
+    /// [`ROW_CHUNK`] constraints, each appending to its own buffer.
     pub fn project(&self, params: &LocalProjection, x: &[Vec3], out: &mut Projections) {
-        out.own.resize(x.len(), None);
-        out.neighbour
-            .resize(self.neighbours.fluid.edges(), Vec3::zeros());
-        for_each_row_mut(
-            &self.neighbours.fluid.offsets,
-            &mut out.own,
-            &mut out.neighbour,
-            Vec::new,
-            |i, own, disp, grad: &mut Vec<Vec3>| self.project_one(params, i, x, own, disp, grad),
-        );
+        let n = x.len();
+        out.own.resize(n, None);
+        out.start.resize(n, 0);
+        out.moves.resize_with(n.div_ceil(ROW_CHUNK), Vec::new);
+        out.own
+            .par_chunks_mut(ROW_CHUNK)
+            .zip(out.start.par_chunks_mut(ROW_CHUNK))
+            .zip(out.moves.par_iter_mut())
+            .enumerate()
+            .for_each_init(Vec::new, |grad, (c, ((own, start), moves))| {
+                moves.clear();
+                for (k, (own, start)) in own.iter_mut().zip(start).enumerate() {
+                    *start = moves.len() as u32;
+                    *own = self.project_one(params, c * ROW_CHUNK + k, x, moves, grad);
+                }
+            });
     }
 
     /// `rho` at `pi` with the boundary neighbours `boundary` and the fluid neighbours `fluid`,
@@ -116,42 +159,41 @@ impl ConstraintSet<'_> {
         self.mass * (self.kernel.w_zero() + fluid_sum) + boundary_sum
     }
 
-    /// Projects constraint `i`: writes the displacements of i (`own`, `None` when inactive)
-    /// and, when active, of its neighbours (`disp`), using `grad` as scratch.
+    /// Projects constraint `i`: returns the displacement of i, or `None` when the constraint
+    /// is inactive; when active, appends the displacements of its fluid neighbours to `moves`.
+    /// `grad` is scratch.
     fn project_one(
         &self,
         params: &LocalProjection,
         i: usize,
         x: &[Vec3],
-        own: &mut Option<Vec3>,
-        disp: &mut [Vec3],
+        moves: &mut Vec<Vec3>,
         grad: &mut Vec<Vec3>,
-    ) {
+    ) -> Option<Vec3> {
         let nb = self.neighbours;
         let fluid = nb.fluid.row(i);
         let boundary = nb.boundary.row(i);
-        *own = None;
+        let violation = |rho: f64| (rho / self.rest_density - 1.0).max(0.0);
+        let xi = x[i];
+        // Most constraints are inactive: their density alone decides, without gradients.
+        let mut c = violation(self.density_at(&xi, fluid, boundary, |_, j| x[j]));
+        if c <= params.tolerance {
+            return None;
+        }
         let scale = |j: usize| match params.relaxation {
             Relaxation::None => 1.0,
             Relaxation::NeighborCount => nb.constraints_of(j) as f64,
         };
         let volume = self.mass / self.rest_density;
-        let xi = x[i];
-        // Most constraints are inactive: their density alone decides, without gradients.
-        let mut rho = self.density_at(&xi, fluid, boundary, |_, j| x[j]);
+        let base = moves.len();
+        moves.resize(base + fluid.len(), Vec3::zeros());
+        let disp = &mut moves[base..];
+        grad.resize(fluid.len(), Vec3::zeros());
+        let mut own = Vec3::zeros();
         for update in 1..=params.max_iterations {
-            let c = (rho / self.rest_density - 1.0).max(0.0);
-            if c <= params.tolerance {
-                return;
-            }
-            let own = own.get_or_insert_with(|| {
-                disp.fill(Vec3::zeros());
-                grad.resize(fluid.len(), Vec3::zeros());
-                Vec3::zeros()
-            });
             // grad_j C = -(m/rho0) grad W_ij for a neighbour, and minus their sum (with the
             // boundary's psi/rho0 weights) for i itself.
-            let pi = xi + *own;
+            let pi = xi + own;
             let mut grad_i = Vec3::zeros();
             let mut norm2 = 0.0;
             for ((&j, d), g) in fluid.iter().zip(disp.iter()).zip(grad.iter_mut()) {
@@ -165,13 +207,19 @@ impl ConstraintSet<'_> {
                 grad_i += (self.psi[b as usize] / self.rest_density) * gw;
             }
             let lambda = -c / (grad_i.norm_squared() + norm2 + params.epsilon);
-            *own += (lambda * scale(i)) * grad_i;
+            own += (lambda * scale(i)) * grad_i;
             for ((&j, d), g) in fluid.iter().zip(disp.iter_mut()).zip(grad.iter()) {
                 *d += (lambda * scale(j as usize)) * g;
             }
-            if update < params.max_iterations {
-                rho = self.density_at(&(xi + *own), fluid, boundary, |k, j| x[j] + disp[k]);
+            if update == params.max_iterations {
+                break;
+            }
+            let rho = self.density_at(&(xi + own), fluid, boundary, |k, j| x[j] + disp[k]);
+            c = violation(rho);
+            if c <= params.tolerance {
+                break;
             }
         }
+        Some(own)
     }
 }

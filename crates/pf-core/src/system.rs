@@ -166,7 +166,7 @@ impl<'a> GlobalSystem<'a> {
         out.par_extend((0..x.len()).into_par_iter().map(|i| {
             let mut sum = x[i] + nb.fluid.row(i).iter().map(|&k| x[k as usize]).sum::<Vec3>();
             if let Some((p, own)) = extra.and_then(|p| p.own[i].map(|own| (p, own))) {
-                sum += own + nb.fluid.range(i).map(|e| p.neighbour[e]).sum::<Vec3>();
+                sum += own + p.neighbour_moves(i, nb.fluid.count(i)).iter().sum::<Vec3>();
             }
             sum * self.buffers.inv_members[i]
         }));
@@ -227,8 +227,11 @@ impl<'a> GlobalSystem<'a> {
             let from_neighbours: Vec3 = nb
                 .fluid
                 .range(j)
-                .filter(|&e| proj.active(nb.fluid.indices[e] as usize))
-                .map(|e| proj.neighbour[nb.mirror[e] as usize])
+                .filter_map(|e| {
+                    let i = nb.fluid.indices[e] as usize;
+                    let k = (nb.mirror[e] - nb.fluid.offsets[i]) as usize;
+                    proj.active(i).then(|| proj.neighbour_move(i, k))
+                })
                 .sum();
             x[j] * nb.constraints_of(j) as f64 + proj.own_move(j) + from_neighbours
         };
@@ -418,10 +421,11 @@ mod tests {
         // With P_i = S_i x, b = M s + (A - M) x for both formulations.
         let (x, nb) = cluster();
         let s: Vec<Vec3> = x.iter().map(|p| p + Vec3::new(0.0, -0.01, 0.003)).collect();
-        let proj = Projections {
-            own: vec![None; x.len()],
-            neighbour: vec![Vec3::repeat(f64::NAN); nb.fluid.edges()],
-        };
+        let proj = Projections::from_edges(
+            vec![None; x.len()],
+            &nb.fluid,
+            &vec![Vec3::repeat(f64::NAN); nb.fluid.edges()],
+        );
         for formulation in [Formulation::Selection, Formulation::Centered] {
             let sys = GlobalSystem::new(formulation, 0.2, 0.1, &nb, &[], SystemBuffers::default());
             let (mut b, mut ax) = (vec![Vec3::zeros(); x.len()], vec![Vec3::zeros(); x.len()]);
@@ -452,12 +456,14 @@ mod tests {
         let total: Vec3 = ax.iter().sum();
         let expected: Vec3 = x.iter().map(|p| p * 0.1).sum();
         assert!((total - expected).norm() < 1e-11);
-        let proj = Projections {
-            own: x.iter().map(|p| Some(p * 0.01)).collect(),
-            neighbour: (0..nb.fluid.edges())
-                .map(|e| Vec3::repeat(1e-3 * (e % 7) as f64))
-                .collect(),
-        };
+        let per_edge: Vec<Vec3> = (0..nb.fluid.edges())
+            .map(|e| Vec3::repeat(1e-3 * (e % 7) as f64))
+            .collect();
+        let proj = Projections::from_edges(
+            x.iter().map(|p| Some(p * 0.01)).collect(),
+            &nb.fluid,
+            &per_edge,
+        );
         let mut b = vec![Vec3::zeros(); x.len()];
         sys.rhs(&x, &x, &proj, &mut b);
         assert!((b.iter().sum::<Vec3>() - expected).norm() < 1e-11);
