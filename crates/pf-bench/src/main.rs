@@ -7,6 +7,7 @@ mod convergence;
 mod frames;
 mod meta;
 mod output;
+mod perf;
 mod plot;
 mod render;
 mod replot;
@@ -46,6 +47,8 @@ enum Command {
     Convergence(convergence::ConvergenceArgs),
     /// Every solver through the stability suite: a verdict per case, tables and heat maps.
     Stability(stability::StabilityArgs),
+    /// Cost of the time step at a fixed number of passes, per scene and thread count.
+    Perf(perf::PerfArgs),
     /// Redraw the plots of a compare, sweep-rho, convergence or stability directory.
     Plot(replot::PlotArgs),
     /// List the solvers, their parameters and defaults.
@@ -70,6 +73,7 @@ fn main() -> ExitCode {
         Command::TuneRho(args) => done(sweep::tune_rho(args)),
         Command::Convergence(args) => done(convergence::convergence(args)),
         Command::Plot(args) => done(replot::plot(args)),
+        Command::Perf(args) => done(perf::perf(args)),
         Command::Stability(args) => done(stability::stability(args)),
         Command::Run(args) => run::run(args).map(|status| match status {
             simulate::RunStatus::Completed => ExitCode::SUCCESS,

@@ -606,3 +606,101 @@ fn an_unwritable_output_directory_is_a_one_line_error() {
         assert_eq!(e.trim().lines().count(), 1, "{e}");
     }
 }
+
+#[test]
+fn passes_fixes_the_outer_iterations_of_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p");
+    let o = pfbench(&[
+        "run",
+        &scene("hydrostatic_column.json"),
+        "--steps",
+        "4",
+        "--passes",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["fixed_passes"], 2);
+    assert_eq!(summary["figures"]["outer_iterations_per_step"], 2.0);
+    let csv = std::fs::read_to_string(out.join("steps.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5);
+    let o = pfbench(&["run", "--passes", "0", "--steps", "1"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--passes"), "{}", stderr(&o));
+}
+
+#[test]
+fn perf_measures_each_scene_and_thread_count_in_its_own_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("perf");
+    let missing = dir.path().join("missing.json");
+    let o = pfbench(&[
+        "perf",
+        "--scenes",
+        &scene("hydrostatic_column.json"),
+        "--threads",
+        "1,2",
+        "--steps",
+        "4",
+        "--passes",
+        "2",
+        "--extra-passes",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json(&out.join("perf.json"));
+    let rows = report["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for (row, threads) in rows.iter().zip([1, 2]) {
+        assert_eq!(row["threads"], threads);
+        assert_eq!(row["fluid_particles"], 304);
+        let run = out.join(format!(
+            "runs/hydrostatic_column/{threads}t_2p/summary.json"
+        ));
+        let summary = json(&run);
+        assert_eq!(summary["figures"]["outer_iterations_per_step"], 2.0);
+        let f = &summary["figures"];
+        let local_global =
+            f["mean_local_ms"].as_f64().unwrap() + f["mean_global_ms"].as_f64().unwrap();
+        let ns = local_global * 1e6 / (2.0 * 304.0);
+        assert!((row["ns_per_particle_per_pass"].as_f64().unwrap() - ns).abs() < 1e-6 * ns);
+        assert!(row["peak_rss_mib"].as_f64().unwrap() > 0.0);
+        assert!(row["ms_per_extra_pass"].is_number());
+        assert!(
+            out.join(format!("runs/hydrostatic_column/{threads}t_4p/steps.csv"))
+                .exists()
+        );
+    }
+    assert_eq!(rows[0]["speedup_vs_1_thread"], 1.0);
+    let md = std::fs::read_to_string(out.join("perf.md")).unwrap();
+    assert!(md.contains("| hydrostatic_column | 304 |"), "{md}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("perf.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        3
+    );
+    // A missing scene is refused before anything runs.
+    let o = pfbench(&[
+        "perf",
+        "--scenes",
+        missing.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("missing.json: no such scene file"),
+        "{}",
+        stderr(&o)
+    );
+}
