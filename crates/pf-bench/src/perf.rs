@@ -332,7 +332,7 @@ fn set_speedups(rows: &mut [PerfRow]) {
 /// perf.md, perf.csv and perf.json.
 fn write_reports(out: &Path, report: &PerfReport) -> Result<()> {
     write_json(&out.join("perf.json"), report)?;
-    let opt = |v: Option<f64>, digits: usize| v.map_or(String::new(), |v| format!("{v:.digits$}"));
+    let opt = |v: Option<f64>, digits: usize| fixed(v, digits, "");
     let header = [
         "scene",
         "fluid_particles",
@@ -375,6 +375,11 @@ fn write_reports(out: &Path, report: &PerfReport) -> Result<()> {
     crate::output::write_atomic(&out.join("perf.md"), markdown(report).as_bytes())
 }
 
+/// `v` with `digits` decimals, or `missing` for none.
+fn fixed(v: Option<f64>, digits: usize, missing: &str) -> String {
+    v.map_or(missing.to_string(), |v| format!("{v:.digits$}"))
+}
+
 /// The table as Markdown, with the setting and the machine.
 fn markdown(report: &PerfReport) -> String {
     let m = &report.metadata;
@@ -401,7 +406,7 @@ fn markdown(report: &PerfReport) -> String {
         s,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    let opt = |v: Option<f64>, digits: usize| v.map_or("-".into(), |v| format!("{v:.digits$}"));
+    let opt = |v: Option<f64>, digits: usize| fixed(v, digits, "-");
     for r in &report.rows {
         let _ = writeln!(
             s,

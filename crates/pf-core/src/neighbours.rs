@@ -8,6 +8,7 @@ use rayon::prelude::*;
 
 use crate::grid::{CellIndex, GridGeometry};
 use crate::morton::cell_ranks;
+use crate::particles::permute;
 use crate::{Aabb, Vec3};
 
 /// Particles per parallel work item of the searches.
@@ -351,12 +352,10 @@ pub fn sorted_neighbours(
     boundary: &mut Vec<Vec3>,
 ) -> (NeighbourSearch, Neighbours, Vec<u32>) {
     let mut search = NeighbourSearch::new(domain, radius);
-    let permute = |points: &mut Vec<Vec3>, order: &[u32]| {
-        *points = order.iter().map(|&i| points[i as usize]).collect();
-    };
-    permute(boundary, search.sort_boundary(boundary));
+    let mut scratch = Vec::new();
+    permute(boundary, search.sort_boundary(boundary), &mut scratch);
     let order = search.sort_fluid(fluid).to_vec();
-    permute(fluid, &order);
+    permute(fluid, &order, &mut scratch);
     let mut nb = Neighbours::default();
     search.search(fluid, boundary, &mut nb);
     (search, nb, order)
