@@ -312,6 +312,72 @@ fn assert_trials_are_interleaved_and_spread(out: &Path, runs: &[serde_json::Valu
     }
 }
 
+/// `--repeat 2,1` gives the first scene 2 trials and the second one; a single trial is
+/// neither bold nor tied (one timing cannot be told from noise); a list that fits neither
+/// one count nor one per scene is refused, naming the option.
+#[test]
+fn compare_repeats_per_scene_and_never_crowns_a_single_trial() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cmp");
+    let args = |repeat: &'static str| {
+        let mut a: Vec<String> = ["compare", "--solvers", "jacobi-1", "--steps", "3"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        a.extend([scene("dam_break_small.json"), scene("obstacle_small.json")]);
+        a.extend(
+            [
+                "--tau", "1e-2", "--warmup", "0", "--repeat", repeat, "--quiet",
+            ]
+            .map(String::from),
+        );
+        a.extend(["--out".to_string(), out.display().to_string()]);
+        a
+    };
+    let run = |a: Vec<String>| pfbench(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let refused = run(args("2,1,1"));
+    assert!(!refused.status.success());
+    assert!(
+        stderr(&refused).contains("--repeat"),
+        "{}",
+        stderr(&refused)
+    );
+    assert!(
+        !out.join("plan.json").exists(),
+        "a refused option must not start the runs"
+    );
+
+    let o = run(args("2,1"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json(&out.join("table.json"));
+    assert_eq!(report["repeat"], 2);
+    let plan = json(&out.join("plan.json"));
+    assert_eq!(
+        plan["cases"].as_array().unwrap().len(),
+        5,
+        "2 references + 2 + 1 trials"
+    );
+    let scenes = report["scenes"].as_array().unwrap();
+    for (scene, trials) in scenes.iter().zip([2, 1]) {
+        assert_eq!(scene["repeat"], trials);
+        let spread = &scene["runs"][0]["timing"]["mean_ms_per_step"];
+        assert_eq!(spread["values"].as_array().unwrap().len(), trials);
+    }
+    let md = std::fs::read_to_string(out.join("table.md")).unwrap();
+    let row = md.lines().find(|l| l.starts_with("| jacobi-1 |")).unwrap();
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    let free = scenes[0]["runs"][0]["artifacts"]
+        .as_array()
+        .unwrap()
+        .is_empty();
+    assert_eq!(cells[2].contains("**"), free, "{md}");
+    assert!(!cells[3].contains("**") && !cells[3].contains('≈'), "{md}");
+    assert!(
+        md.contains("2 at dam_break_small, 1 at obstacle_small"),
+        "{md}"
+    );
+}
+
 #[test]
 fn compare_writes_tables_runs_and_plots_that_agree() {
     let dir = tempfile::tempdir().unwrap();

@@ -14,8 +14,8 @@ use pf_solvers::Registry;
 
 use super::defaults::{PAPER_SOLVERS, reference_solver};
 use super::options::{
-    OutputArgs, Taus, at_least_one, parse_formulation, parse_relaxation, parse_seconds, parse_taus,
-    parse_time_step, split_specs,
+    OutputArgs, Repeats, Taus, at_least_one, parse_formulation, parse_relaxation, parse_repeats,
+    parse_seconds, parse_taus, parse_time_step, split_specs,
 };
 use super::phases::phases;
 use super::setup::Setup;
@@ -52,9 +52,9 @@ pub struct CompareArgs {
     #[arg(long, value_parser = parse_seconds)]
     pub duration: Option<f64>,
     /// Trials per (scene, solver, tau), interleaved (ABCABC): the table gives their median
-    /// and spread.
-    #[arg(long, default_value_t = 3, value_parser = at_least_one)]
-    pub repeat: usize,
+    /// and spread. One count for every scene, or one per scene in order (`3,3,1,1`).
+    #[arg(long, default_value = "3", value_parser = parse_repeats)]
+    pub repeat: Repeats,
     /// Override every scene's time-step control: `cfl` or `fixed:H` (s).
     #[arg(long, value_parser = parse_time_step)]
     pub time_step: Option<TimeStepSpec>,
@@ -98,6 +98,7 @@ struct ComparedScene {
     taus: Vec<f64>,
     reference: String,
     steps: usize,
+    repeat: usize,
 }
 
 /// What `compare` did: the report and where it went.
@@ -115,9 +116,11 @@ fn load_scenes(args: &CompareArgs) -> Result<Vec<ComparedScene>> {
         true => vec![SceneSource::Builtin],
         false => args.scenes.iter().cloned().map(SceneSource::File).collect(),
     };
+    let count = sources.len();
     sources
         .into_iter()
-        .map(|source| {
+        .enumerate()
+        .map(|(index, source)| {
             let (mut scene, file) = scene::load(&source)?;
             overrides(args).apply(&mut scene);
             let taus = match &args.tau {
@@ -132,6 +135,10 @@ fn load_scenes(args: &CompareArgs) -> Result<Vec<ComparedScene>> {
                 .reference
                 .clone()
                 .unwrap_or_else(|| reference_solver(scene.formulation).to_string());
+            let repeat = args
+                .repeat
+                .for_scene(index, count)
+                .map_err(|e| anyhow::anyhow!("--repeat: {e}"))?;
             Ok(ComparedScene {
                 source,
                 scene,
@@ -139,6 +146,7 @@ fn load_scenes(args: &CompareArgs) -> Result<Vec<ComparedScene>> {
                 taus,
                 reference,
                 steps,
+                repeat,
             })
         })
         .collect()
@@ -203,7 +211,7 @@ fn plan(args: &CompareArgs, scenes: &[ComparedScene], solvers: &[String], thread
             &s.reference,
             reference_tau(&s.taus),
         ));
-        for repeat in 0..args.repeat {
+        for repeat in 0..s.repeat {
             for &tau in &s.taus {
                 for spec in solvers {
                     let label = format!("{name} {spec} tau={tau:e} trial {}", repeat + 1);
@@ -246,7 +254,7 @@ pub fn compare(args: &CompareArgs, registry: &Arc<Registry>) -> Result<CompareOu
         warmup: args.warmup,
         solvers: solvers.clone(),
         bounds,
-        repeat: args.repeat,
+        repeat: args.repeat.most(),
         duration_s: args.duration,
         phase_window_s: Some(args.phase_window),
         overrides: overrides(args),
@@ -293,7 +301,7 @@ fn collect_scene(
     let mut runs = Vec::new();
     for &tau in &s.taus {
         for spec in solvers {
-            let trials: Vec<(String, &CaseSummary)> = (0..args.repeat)
+            let trials: Vec<(String, &CaseSummary)> = (0..s.repeat)
                 .map(|k| run_id(&s.scene, spec, tau, k))
                 .filter_map(|id| results.get(&id).map(|summary| (id, summary)))
                 .collect();
@@ -322,6 +330,7 @@ fn collect_scene(
         runs,
         scene: summary.scene.clone(),
         reference_convergence: Some(convergence),
+        repeat: Some(s.repeat),
     }))
 }
 

@@ -106,6 +106,39 @@ pub fn split_specs(text: &str) -> Vec<String> {
     specs
 }
 
+/// Trials per configuration: one count for every scene, or one per scene in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Repeats(pub Vec<usize>);
+
+/// Parses `3` or `3,3,1,1`: whole numbers of at least 1.
+pub fn parse_repeats(text: &str) -> Result<Repeats, String> {
+    let counts = text
+        .split(',')
+        .map(|t| at_least_one(t.trim()).map_err(|e| format!("'{t}': {e}")))
+        .collect::<Result<Vec<usize>, String>>()?;
+    Ok(Repeats(counts))
+}
+
+impl Repeats {
+    /// The trials of scene `index` of `scenes`: the one count, or the scene's own; an error
+    /// when there are neither one count nor one per scene.
+    pub fn for_scene(&self, index: usize, scenes: usize) -> Result<usize, String> {
+        match self.0.as_slice() {
+            [n] => Ok(*n),
+            counts if counts.len() == scenes => Ok(counts[index]),
+            counts => Err(format!(
+                "{} counts for {scenes} scenes; give one count, or one per scene",
+                counts.len()
+            )),
+        }
+    }
+
+    /// The most trials of any scene.
+    pub fn most(&self) -> usize {
+        self.0.iter().copied().max().unwrap_or(1)
+    }
+}
+
 /// A list of stop tolerances.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Taus(pub Vec<f64>);

@@ -158,6 +158,13 @@ impl RunResult {
             |t| (t.mean_ms_per_step.ci_low, t.mean_ms_per_step.ci_high),
         )
     }
+
+    /// The trials its timing rests on (one in version 0 reports).
+    pub fn trials(&self) -> usize {
+        self.timing
+            .as_ref()
+            .map_or(1, |t| t.mean_ms_per_step.values.len())
+    }
 }
 
 /// The fastest artifact-free run of a scene and the runs it cannot be told apart from.
@@ -192,6 +199,9 @@ pub struct SceneResult {
     /// How well the reference converged (none in version 0 reports).
     #[serde(default)]
     pub reference_convergence: Option<ReferenceConvergence>,
+    /// Trials per configuration of this scene (none: the report's `repeat`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repeat: Option<usize>,
 }
 
 impl SceneResult {
@@ -208,9 +218,11 @@ impl SceneResult {
             .min_by(|a, b| a.ms_per_step().total_cmp(&b.ms_per_step()))
     }
 
-    /// The winner, or the runs tied with the fastest: an interval overlapping the fastest's.
+    /// The winner, or the runs tied with the fastest: an interval overlapping the fastest's;
+    /// neither when the fastest has one trial (one timing cannot be told from noise).
     pub fn ranking(&self) -> Ranking<'_> {
-        let Some(best) = self.fastest_artifact_free() else {
+        let best = self.fastest_artifact_free().filter(|b| b.trials() > 1);
+        let Some(best) = best else {
             return Ranking {
                 winner: None,
                 tied: Vec::new(),

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::numbers::thousands;
-use crate::schema::compare::{CompareReport, Ranking, RunResult};
+use crate::schema::compare::{CompareReport, Ranking, RunResult, SceneResult};
 
 /// A Table 1 entry: the median over trials of the mean ms per step with its range, bold
 /// for a clear winner, `≈` when tied with the fastest, `†` with artifacts, `‡` when judged
@@ -106,20 +106,34 @@ fn details_row(s: &mut String, scene: &str, run: &RunResult, role: &str) {
 fn legend(report: &CompareReport) -> String {
     let b = &report.bounds;
     format!(
-        "\nEach entry: the median over {} trials of the mean ms per step, [smallest-largest]. \
+        "\nEach entry: the median over {} of the mean ms per step, [smallest-largest]. \
          Bold: the fastest artifact-free solver of the scene, when the bootstrap 95% interval of \
          its median lies clear of every other artifact-free solver's; ≈: tied with the fastest \
          (the intervals overlap, so the data cannot tell them apart; with 3 trials the interval \
-         is about the range). †: not artifact-free (see below). ‡: its deviation verdict is \
+         is about the range; with one trial neither mark is given). †: not artifact-free (see below). ‡: its deviation verdict is \
          against a reference that did not converge (see the reference lines below). A run is \
          artifact-free when no value is NaN, no particle leaves the container or enters an \
          obstacle, the mean density error of every step stays at or under {:.2}%, and the \
          particles end on average at most {} d from where the scene's reference run puts them \
          (docs/design.md §5; the largest single distance is in the table below).",
-        report.repeat,
+        trials_text(report),
         100.0 * b.max_density_error,
         b.max_deviation_d
     )
+}
+
+/// How many trials each entry has: one count for every scene, or the count per scene.
+fn trials_text(report: &CompareReport) -> String {
+    let count = |scene: &SceneResult| scene.repeat.unwrap_or(report.repeat);
+    if report.scenes.iter().all(|sc| count(sc) == report.repeat) {
+        return format!("{} trials", report.repeat);
+    }
+    let per_scene: Vec<String> = report
+        .scenes
+        .iter()
+        .map(|sc| format!("{} at {}", count(sc), sc.name))
+        .collect();
+    format!("trials ({})", per_scene.join(", "))
 }
 
 /// Per scene: the table's stop rule and how well the reference converged.
@@ -205,8 +219,13 @@ pub fn table_markdown(report: &CompareReport) -> String {
     };
     let _ = writeln!(
         s,
-        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} trials per entry, interleaved; {} threads on \"{}\"; commit {}; {}.\n",
-        report.warmup, report.repeat, m.threads, m.cpu, m.commit, m.date
+        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry, interleaved; {} threads on \"{}\"; commit {}; {}.\n",
+        report.warmup,
+        trials_text(report),
+        m.threads,
+        m.cpu,
+        m.commit,
+        m.date
     );
     s.push_str(&table1_markdown(report));
     s.push_str(&legend(report));
