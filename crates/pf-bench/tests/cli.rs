@@ -454,6 +454,49 @@ fn compare_writes_tables_runs_and_plots_that_agree() {
     assert_replot_draws_the_same_files(&out, &stems);
 }
 
+/// `--param` sweeps another parameter of the solver's last part: Anderson's history here,
+/// with no `rho=auto` run beside it.
+#[test]
+fn sweep_rho_sweeps_any_parameter_of_the_last_part() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep-m");
+    let o = pfbench(&[
+        "sweep-rho",
+        &scene("dam_break_small.json"),
+        "--solver",
+        "jacobi-1+anderson",
+        "--param",
+        "m",
+        "--values",
+        "1:3:2",
+        "--steps",
+        "2",
+        "--warmup",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = json(&out.join("sweep.json"));
+    assert_eq!(report["param"], "m");
+    assert!(report["auto"].is_null());
+    let specs: Vec<&str> = report["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["spec"].as_str().unwrap())
+        .collect();
+    assert_eq!(specs, ["jacobi-1+anderson:m=1", "jacobi-1+anderson:m=3"]);
+    let mut csv = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    assert_eq!(&csv.headers().unwrap()[0], "param");
+    let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 2);
+    assert_eq!((&rows[1][0], &rows[1][1]), ("m", "3"));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("best m = "), "{stdout}");
+}
+
 #[test]
 fn sweep_rho_reports_the_fastest_rho_it_ran() {
     let dir = tempfile::tempdir().unwrap();
@@ -492,7 +535,8 @@ fn sweep_rho_reports_the_fastest_rho_it_ran() {
             .ends_with("rho=auto")
     );
     // The best rho is one of those run.
-    let best_rho = report["best"]["rho"].as_f64().unwrap();
+    assert_eq!(report["param"], "rho");
+    let best_rho = report["best"]["value"].as_f64().unwrap();
     assert!(
         [0.85, 0.9, 0.95]
             .iter()
@@ -584,7 +628,24 @@ fn experiment_commands_reject_bad_options_with_one_line() {
         ),
         (
             vec!["sweep-rho", &small, "--rho", "0.9:1.0:0.05", "--out", out],
-            "outside (0, 1)",
+            "bad value '1' for 'rho': must be auto, adaptive or lie in (0, 1)",
+        ),
+        (
+            vec!["sweep-rho", &small, "--param", "S", "--out", out],
+            "--values: give the values of S",
+        ),
+        (
+            vec![
+                "sweep-rho",
+                &small,
+                "--param",
+                "m",
+                "--values",
+                "1:2:1",
+                "--out",
+                out,
+            ],
+            "'chebyshev' has no parameter 'm'",
         ),
         (
             vec!["sweep-rho", &small, "--solver", "cg", "--out", out],

@@ -18,6 +18,7 @@ pub mod setup;
 pub mod solver;
 pub mod step;
 pub mod system;
+pub mod walls;
 
 /// A position, velocity or displacement in 3D (SI units).
 pub type Vec3 = nalgebra::Vector3<f64>;
@@ -35,3 +36,4 @@ pub use solver::{
 };
 pub use step::{Scheme, StepError, Stepper, StopRule, TimeStepControl};
 pub use system::{Formulation, GlobalSystem};
+pub use walls::Walls;

@@ -65,6 +65,8 @@ pub struct StepRecord {
     pub max_speed: f64,
     /// Fluid particles outside the container or inside an obstacle at the end of the step.
     pub escaped: usize,
+    /// Fluid particles the container's walls put back in this step ([`crate::Walls`]).
+    pub wall_contacts: usize,
 }
 
 impl StepRecord {

@@ -23,6 +23,7 @@ use crate::solver::{
     Accelerator, GlobalSolver, InnerStats, PrepareContext, PrepareStats, SolveError, Solver,
 };
 use crate::system::{Formulation, GlobalSystem, SystemBuffers};
+use crate::walls::{self, Walls};
 use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
 
 /// Consecutive outer iterations of growing displacement that the divergence safeguard takes
@@ -89,6 +90,8 @@ pub struct Scheme {
     pub viscosity: f64,
     /// The container; fluid outside it counts as escaped.
     pub container: Option<Aabb>,
+    /// What the container's walls do to fluid that crosses them.
+    pub walls: Walls,
 }
 
 impl Scheme {
@@ -277,6 +280,7 @@ struct EndOfStep {
     density_error_p99: f64,
     max_speed: f64,
     escaped: usize,
+    wall_contacts: usize,
 }
 
 /// A running simulation: the state, the fixed boundary and everything a step reuses. A clone
@@ -490,7 +494,7 @@ impl Stepper {
             }
         };
         if let Some(acc) = solver.accelerator_mut() {
-            acc.begin_step();
+            acc.begin_step(scheme.stop.tau * scheme.spacing());
         }
         let mut iteration = OuterIteration {
             scheme,
@@ -544,6 +548,7 @@ impl Stepper {
             density_error_p99: end.density_error_p99,
             max_speed: end.max_speed,
             escaped: end.escaped,
+            wall_contacts: end.wall_contacts,
         }
     }
 
@@ -588,8 +593,9 @@ impl Stepper {
         }
     }
 
-    /// `v = D / h`, `x = x + D`, then XSPH viscosity; returns the mean and max density
-    /// error, the max speed and the number of escaped particles.
+    /// `v = D / h`, `x = x + D`, the container's walls (docs/design.md §2.9), then XSPH
+    /// viscosity; returns the mean and max density error, the max speed, the number of
+    /// escaped particles and of those the walls put back.
     fn finish(&mut self, h: f64) -> EndOfStep {
         let w = &mut self.work;
         let fluid = &mut self.fluid;
@@ -601,6 +607,10 @@ impl Stepper {
                 *v = d / h;
                 *x += d;
             });
+        let wall_contacts = match (&self.scheme.container, self.scheme.walls) {
+            (Some(b), Walls::Collide) => walls::collide(b, &mut fluid.x, &mut fluid.v),
+            _ => 0,
+        };
         let mass = self.scheme.particle_mass();
         densities(
             &fluid.x,
@@ -622,13 +632,13 @@ impl Stepper {
                 &mut w.next,
             );
         }
-        self.end_of_step()
+        self.end_of_step(wall_contacts)
     }
 
     /// The density error `C_i = max(rho_i/rho0 - 1, 0)` (mean, 99th percentile and max),
     /// the max speed and the escaped particles of the state after [`Stepper::finish`]'s
     /// update.
-    fn end_of_step(&mut self) -> EndOfStep {
+    fn end_of_step(&mut self, wall_contacts: usize) -> EndOfStep {
         let p99 = self.density_error_p99();
         let n = self.fluid.len();
         let (density, fluid) = (&self.work.density, &self.fluid);
@@ -657,6 +667,7 @@ impl Stepper {
             density_error_p99: nan_or(p99, finite),
             max_speed: nan_or(speed, speed_finite),
             escaped,
+            wall_contacts,
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use pf_core::{
     Aabb, DiagonalSolve, Fluid, Formulation, LocalProjection, Relaxation, Scheme, SetupError,
-    Solver, StepStatus, Stepper, StopRule, TimeStepControl, Vec3,
+    Solver, StepStatus, Stepper, StopRule, TimeStepControl, Vec3, Walls,
 };
 
 fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
@@ -23,6 +23,7 @@ fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
         time_step: TimeStepControl::Fixed(0.002),
         viscosity: 0.0,
         container: None,
+        walls: Walls::Collide,
     }
 }
 
@@ -252,4 +253,37 @@ fn bad_particle_states_and_huge_domains_are_errors() {
         .err()
         .expect("refused");
     assert!(err.to_string().contains("more than the limit"), "{err}");
+}
+
+/// A block fired at 30 m/s at a wall with no boundary particles at all: the walls alone
+/// (docs/design.md §2.9) keep every particle inside in every step; with `Walls::Pass` the
+/// same block leaves, so the check can fail.
+#[test]
+fn walls_hold_a_block_fired_at_them_without_boundary_particles() {
+    let run = |walls: Walls| {
+        let mut s = scheme(9.81, Relaxation::NeighborCount, STOP);
+        s.container = Some(Aabb::new(
+            Vec3::new(-0.1, -0.1, -0.1),
+            Vec3::new(1.0, 0.6, 0.4),
+        ));
+        s.walls = walls;
+        let fluid = block(4, 0.05, Vec3::new(30.0, 8.0, 0.0));
+        let mut sim = Stepper::new(s, fluid, vec![]).unwrap();
+        let mut solver = diagonal();
+        let (mut escaped, mut contacts) = (0, 0);
+        for _ in 0..60 {
+            let r = sim.step(&mut solver).unwrap();
+            escaped = escaped.max(r.escaped);
+            contacts += r.wall_contacts;
+        }
+        (escaped, contacts, sim.fluid().positions().to_vec())
+    };
+    let (escaped, contacts, x) = run(Walls::Collide);
+    assert_eq!(escaped, 0);
+    assert!(contacts > 0, "the block reached the walls");
+    let inside = Aabb::new(Vec3::new(-0.1, -0.1, -0.1), Vec3::new(1.0, 0.6, 0.4));
+    assert!(x.iter().all(|p| inside.contains(p)));
+    let (escaped, contacts, _) = run(Walls::Pass);
+    assert!(escaped > 0, "without the walls the block leaves");
+    assert_eq!(contacts, 0);
 }

@@ -70,6 +70,9 @@ pub struct Scene {
     /// The box container, sampled as boundary particles; absent: no walls.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub container: Option<BoxSpec>,
+    /// What the container's walls do to fluid that one step carried through them.
+    #[serde(default)]
+    pub walls: WallsSpec,
     /// Fluid blocks, each filled with a cubic lattice.
     #[serde(default)]
     pub fluid_blocks: Vec<FluidBlock>,
@@ -216,6 +219,17 @@ impl FormulationSpec {
             FormulationSpec::Centered => "centered",
         }
     }
+}
+
+/// The container walls' collision (docs/design.md §2.9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallsSpec {
+    /// Put back on the wall, the velocity into it removed.
+    #[default]
+    Collide,
+    /// Held by the boundary particles alone (fluid may leave; counted as escaped).
+    Pass,
 }
 
 /// The local projection's step scale (docs/design.md §2).

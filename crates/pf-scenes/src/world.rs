@@ -8,11 +8,11 @@ use std::sync::Arc;
 use pf_core::step::Scheme;
 use pf_core::{
     Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, Stepper, StopRule,
-    TimeStepControl, Vec3,
+    TimeStepControl, Vec3, Walls,
 };
 
 use crate::error::SceneError;
-use crate::format::{FormulationSpec, ObstacleSpec, RelaxationSpec, Scene};
+use crate::format::{FormulationSpec, ObstacleSpec, RelaxationSpec, Scene, WallsSpec};
 use crate::generate::{fill_block, sample_box_walls};
 use crate::mesh::TriangleMesh;
 use crate::procedural;
@@ -188,5 +188,9 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
         container: scene
             .container
             .map(|c| Aabb::new(Vec3::from(c.min), Vec3::from(c.max))),
+        walls: match scene.walls {
+            WallsSpec::Collide => Walls::Collide,
+            WallsSpec::Pass => Walls::Pass,
+        },
     }
 }

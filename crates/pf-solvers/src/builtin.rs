@@ -7,7 +7,7 @@ use std::sync::LazyLock;
 use pf_core::Solver;
 
 use crate::spec::{AcceleratorEntry, BackendEntry, Registry, Resolved, SpecError};
-use crate::{cg, chebyshev, diagonal, jacobi, ldlt};
+use crate::{anderson, cg, chebyshev, diagonal, jacobi, ldlt};
 
 /// Every built-in global-solve backend, in the order `pfbench solvers` prints them.
 pub const BACKENDS: &[BackendEntry] = &[
@@ -21,7 +21,7 @@ pub const BACKENDS: &[BackendEntry] = &[
 ];
 
 /// Every built-in outer accelerator.
-pub const ACCELERATORS: &[AcceleratorEntry] = &[chebyshev::ACCELERATOR];
+pub const ACCELERATORS: &[AcceleratorEntry] = &[chebyshev::ACCELERATOR, anderson::ACCELERATOR];
 
 /// The built-in registry behind [`resolve`] and [`from_spec`].
 static BUILTIN: LazyLock<Registry> = LazyLock::new(Registry::builtin);
@@ -149,7 +149,10 @@ mod tests {
             "'chebyshev': bad value '2' for 'gamma': must lie in (0, 2)"
         );
         let err = resolve("chebyshev:rho=abc").unwrap_err().to_string();
-        assert!(err.contains("must be auto or lie in (0, 1)"), "{err}");
+        assert!(
+            err.contains("must be auto, adaptive or lie in (0, 1)"),
+            "{err}"
+        );
         let resolved = resolve("chebyshev:rho=auto,S=0");
         assert!(
             resolved.is_ok(),

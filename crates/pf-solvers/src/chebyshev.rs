@@ -5,13 +5,18 @@
 //! `omega_{t+1} = 4/(4 - rho^2 omega_t)`. When the global step's displacement
 //! `max_j |X~_j(k+1) - X_j(k)|` grows from one iteration to the next, the schedule restarts
 //! at `omega_1 = 1`. With `rho = auto` the estimate is made in each step from the ratio of
-//! the last two unaccelerated displacements, `delta_S / delta_{S-1}`, times a safety factor.
+//! the last two unaccelerated displacements, `delta_S / delta_{S-1}`, times a safety factor;
+//! with `rho = adaptive` the step decides when to start and with which rho, and raises or
+//! lowers it as it goes ([`crate::adaptive_rho`]).
 
-use pf_core::{Accelerator, Vec3, max_and_finite};
+use pf_core::{Accelerator, Vec3, deterministic_sum, max_and_finite};
 use rayon::prelude::*;
 
+use crate::adaptive_rho::{AdaptiveParams, AdaptiveRho};
+
 use crate::spec::{
-    AcceleratorEntry, BackendEntry, Construct, Entry, Interval, Param, Part, Range, SpecError,
+    AcceleratorEntry, BackendEntry, Bound, Construct, Entry, Interval, Param, Part, Range,
+    SpecError,
 };
 
 /// The accelerator's parameters (also those of the `chebyshev` shorthand).
@@ -19,16 +24,16 @@ const PARAMS: &[Param] = &[
     Param::new(
         "rho",
         "0.925",
-        "spectral-radius estimate, in (0, 1) (the paper's best for its 88k dam break), or auto: estimated in each step from the last two unaccelerated displacements (needs S >= 1)",
+        "spectral-radius estimate, in (0, 1) (the paper's best for its 88k dam break); auto: estimated in each step from the last two unaccelerated displacements (needs S >= 1); adaptive: the step starts when its plain iteration has settled and would need more than 3 further iterations, from the settled ratio lifted by earlier steps, raised when slower than promised, lowered on overshoot (ignores S)",
         Range::WordOrNumber {
-            word: "auto",
+            words: &["auto", "adaptive"],
             number: Interval::open(0.0, 1.0),
         },
     ),
     Param::new(
         "S",
         "2",
-        "delay: unaccelerated outer iterations at the start of each step",
+        "delay: unaccelerated outer iterations at the start of each step (fixed and auto rho)",
         Range::Count { min: 0 },
     ),
     Param::new(
@@ -48,6 +53,36 @@ const PARAMS: &[Param] = &[
         "on",
         "on: omega back to 1 when the displacement grows; off: never",
         Range::Choice(&["on", "off"]),
+    ),
+    Param::new(
+        "settle",
+        "0.1",
+        "rho=adaptive: two residual ratios within this relative difference have settled",
+        Range::Number(Interval::open(0.0, 1.0)),
+    ),
+    Param::new(
+        "gate",
+        "3",
+        "rho=adaptive: start only when the plain iteration would need more than this many more iterations",
+        Range::Number(Interval {
+            min: Bound::Closed(0.0),
+            max: Bound::Unbounded,
+        }),
+    ),
+    Param::new(
+        "window",
+        "4",
+        "rho=adaptive: accelerated iterations per rate measurement",
+        Range::Count { min: 2 },
+    ),
+    Param::new(
+        "smoothing",
+        "0.5",
+        "rho=adaptive: weight of the latest step in the lift carried to the next",
+        Range::Number(Interval {
+            min: Bound::Open(0.0),
+            max: Bound::Closed(1.0),
+        }),
     ),
 ];
 
@@ -114,6 +149,8 @@ pub enum Rho {
     Fixed(f64),
     /// Estimated in each step (docs/design.md §3: `rho = auto`).
     Auto,
+    /// Started, estimated and corrected by the step (docs/design.md §3.3.1).
+    Adaptive,
 }
 
 /// Parameters of the accelerator.
@@ -129,6 +166,8 @@ pub struct ChebyshevParams {
     pub schedule: Schedule,
     /// Whether a growing displacement restarts the schedule.
     pub restart: bool,
+    /// The estimate's parameters (used with `rho = adaptive`).
+    pub adaptive: AdaptiveParams,
 }
 
 impl ChebyshevParams {
@@ -138,6 +177,7 @@ impl ChebyshevParams {
         let rho = match part.text("rho")? {
             "auto" if delay == 0 => return Err(part.bad("rho", "auto needs S >= 1")),
             "auto" => Rho::Auto,
+            "adaptive" => Rho::Adaptive,
             _ => Rho::Fixed(part.number("rho")?),
         };
         Ok(Self {
@@ -152,6 +192,12 @@ impl ChebyshevParams {
                 ],
             )?,
             restart: part.choice("restart", &[("on", true), ("off", false)])?,
+            adaptive: AdaptiveParams {
+                settle: part.number("settle")?,
+                gate: part.number("gate")?,
+                window: part.count("window")?,
+                smoothing: part.number("smoothing")?,
+            },
         })
     }
 }
@@ -175,6 +221,8 @@ pub struct Chebyshev {
     last_displacement: f64,
     /// Switched off by the divergence safeguard for the rest of the step.
     off: bool,
+    /// The estimate of `rho = adaptive`.
+    adaptive: Option<AdaptiveRho>,
 }
 
 impl Chebyshev {
@@ -183,6 +231,7 @@ impl Chebyshev {
         let rho = match params.rho {
             Rho::Fixed(r) => r,
             Rho::Auto => AUTO_INITIAL,
+            Rho::Adaptive => 0.0,
         };
         Self {
             params,
@@ -191,35 +240,30 @@ impl Chebyshev {
             omega: 1.0,
             last_displacement: f64::INFINITY,
             off: false,
+            adaptive: (params.rho == Rho::Adaptive).then(|| AdaptiveRho::new(params.adaptive)),
         }
     }
-}
 
-impl Accelerator for Chebyshev {
-    fn begin_step(&mut self) {
-        self.t = 0;
-        self.omega = 1.0;
-        self.last_displacement = f64::INFINITY;
-        self.off = false;
+    /// Whether iteration `k` is accelerated: from the delay `S` on for a fixed or auto rho;
+    /// for an adaptive rho once its estimate has started (which this iteration may do).
+    fn accelerating(&mut self, k: usize, displacement: f64, residual: Option<f64>) -> bool {
+        match (&mut self.adaptive, residual) {
+            (Some(a), Some(r)) => {
+                if !a.started()
+                    && let Some(rho) = a.plain(r, displacement)
+                {
+                    self.rho = rho;
+                }
+                a.started()
+            }
+            _ => k >= self.params.delay,
+        }
     }
 
-    fn fall_back(&mut self) {
-        self.off = true;
-    }
-
-    fn rho(&self) -> Option<f64> {
-        Some(self.rho)
-    }
-
-    fn accelerate(
-        &mut self,
-        k: usize,
-        next: &mut [Vec3],
-        current: &[Vec3],
-        previous: &[Vec3],
-    ) -> bool {
+    /// Moves the schedule on by one iteration (omega 1 while unaccelerated); returns whether
+    /// it restarted: the displacement grew, or an adaptive rho was raised.
+    fn advance(&mut self, k: usize, displacement: f64, residual: Option<f64>) -> bool {
         let p = self.params;
-        let (displacement, _) = max_and_finite(next.len(), |j| (next[j] - current[j]).norm());
         let grew = displacement > self.last_displacement;
         if p.rho == Rho::Auto
             && k == p.delay
@@ -229,20 +273,75 @@ impl Accelerator for Chebyshev {
             self.rho = rho;
         }
         self.last_displacement = displacement;
-        let restarted = p.restart && grew && self.t > 1;
+        let mut restarted = p.restart && grew && self.t > 1;
         if restarted {
             self.t = 0;
+            if let Some(a) = &mut self.adaptive {
+                self.rho = a.overshoot();
+            }
         }
-        if k < p.delay || self.off {
+        if !self.accelerating(k, displacement, residual) || self.off {
             self.omega = 1.0;
-        } else {
-            self.t += 1;
-            self.omega = omega(p.schedule, self.rho, self.t, self.omega);
+            return restarted;
         }
-        let (omega, gamma) = (self.omega, p.gamma);
-        next.par_iter_mut()
-            .zip(current.par_iter().zip(previous.par_iter()))
-            .for_each(|(n, (c, q))| *n = (gamma * (*n - c) + c - q) * omega + q);
+        if let (Some(a), Some(r)) = (&mut self.adaptive, residual)
+            && self.t > 0
+            && let Some(rho) = a.accelerated(r)
+        {
+            self.rho = rho;
+            self.t = 0;
+            restarted = true;
+        }
+        self.t += 1;
+        self.omega = omega(p.schedule, self.rho, self.t, self.omega);
+        restarted
+    }
+}
+
+impl Accelerator for Chebyshev {
+    fn begin_step(&mut self, tolerance: f64) {
+        self.t = 0;
+        self.omega = 1.0;
+        self.last_displacement = f64::INFINITY;
+        self.off = false;
+        if let Some(a) = &mut self.adaptive {
+            a.begin_step(tolerance);
+            self.rho = a.rho();
+        }
+    }
+
+    fn fall_back(&mut self) {
+        self.off = true;
+    }
+
+    fn rho(&self) -> Option<f64> {
+        match &self.adaptive {
+            Some(a) => a.started().then_some(self.rho),
+            None => Some(self.rho),
+        }
+    }
+
+    fn accelerate(
+        &mut self,
+        k: usize,
+        next: &mut [Vec3],
+        current: &[Vec3],
+        previous: &[Vec3],
+    ) -> bool {
+        let n = next.len();
+        let (displacement, _) = max_and_finite(n, |j| (next[j] - current[j]).norm());
+        let residual = self
+            .adaptive
+            .is_some()
+            .then(|| deterministic_sum(n, |j| (next[j] - current[j]).norm_squared()).sqrt());
+        let restarted = self.advance(k, displacement, residual);
+        let (omega, gamma) = (self.omega, self.params.gamma);
+        // omega = gamma = 1 is the plain iterate: left as it is, bit for bit.
+        if omega != 1.0 || gamma != 1.0 {
+            next.par_iter_mut()
+                .zip(current.par_iter().zip(previous.par_iter()))
+                .for_each(|(n, (c, q))| *n = (gamma * (*n - c) + c - q) * omega + q);
+        }
         restarted
     }
 }

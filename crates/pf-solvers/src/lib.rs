@@ -5,6 +5,8 @@
 //! default and range; the CLI help and `pfbench solvers` print from it, and other crates
 //! register their own backends and accelerators.
 
+pub mod adaptive_rho;
+pub mod anderson;
 pub mod builtin;
 pub mod cg;
 pub mod chebyshev;

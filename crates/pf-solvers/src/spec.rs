@@ -83,10 +83,10 @@ pub enum Range {
     },
     /// One of a list of names.
     Choice(&'static [&'static str]),
-    /// A special word (e.g. rho's `auto`) or a finite number in an interval.
+    /// One of some special words (e.g. rho's `auto`) or a finite number in an interval.
     WordOrNumber {
-        /// The word.
-        word: &'static str,
+        /// The words.
+        words: &'static [&'static str],
         /// The numbers.
         number: Interval,
     },
@@ -100,7 +100,9 @@ impl fmt::Display for Range {
             Range::Number(i) => write!(f, "number in {i}"),
             Range::Count { min } => write!(f, "whole number >= {min}"),
             Range::Choice(names) => write!(f, "one of {}", names.join(", ")),
-            Range::WordOrNumber { word, number } => write!(f, "{word} or number in {number}"),
+            Range::WordOrNumber { words, number } => {
+                write!(f, "{} or number in {number}", words.join(", "))
+            }
         }
     }
 }
@@ -132,10 +134,10 @@ impl Range {
             },
             Range::Choice(names) if names.contains(&value) => Ok(()),
             Range::Choice(names) => Err(format!("one of {}", names.join(", "))),
-            Range::WordOrNumber { word, .. } if value == *word => Ok(()),
-            Range::WordOrNumber { word, number } => check_number(value, number)
+            Range::WordOrNumber { words, .. } if words.contains(&value) => Ok(()),
+            Range::WordOrNumber { words, number } => check_number(value, number)
                 .map(|_| ())
-                .map_err(|_| format!("must be {word} or lie in {number}")),
+                .map_err(|_| format!("must be {} or lie in {number}", words.join(", "))),
         }
     }
 }

@@ -176,7 +176,7 @@ fn jacobi_sweep(x: &[Vec3], c: &[Vec3], sigma: f64, out: &mut [Vec3]) {
     }
 }
 
-fn iterations_to(tol: f64, accelerator: Option<&mut Chebyshev>) -> usize {
+fn iterations_to(tol: f64, accelerator: Option<&mut dyn Accelerator>) -> usize {
     let (n, sigma) = (100, 0.05);
     let exact = rhs(n);
     // c = (I - G) x*, so that x* is the fixed point.
@@ -191,7 +191,7 @@ fn iterations_to(tol: f64, accelerator: Option<&mut Chebyshev>) -> usize {
     );
     let mut accelerator = accelerator;
     if let Some(a) = accelerator.as_deref_mut() {
-        a.begin_step();
+        a.begin_step(0.0);
     }
     for k in 0..100_000 {
         jacobi_sweep(&current, &c, sigma, &mut next);
@@ -223,11 +223,33 @@ fn chebyshev_with_the_true_rho_needs_a_third_of_the_jacobi_iterations() {
             gamma: 1.0,
             schedule,
             restart: false,
+            adaptive: Default::default(),
         });
         let accelerated = iterations_to(1e-8, Some(&mut chebyshev));
         assert!(
             3 * accelerated <= jacobi,
             "{schedule:?}: {accelerated} vs Jacobi {jacobi} (rho {rho})"
+        );
+    }
+}
+
+#[test]
+fn anderson_and_adaptive_chebyshev_beat_jacobi_on_the_model_problem_without_its_rho() {
+    // The model problem's spectral radius is 0.9751; neither accelerator is told it.
+    let jacobi = iterations_to(1e-8, None);
+    // Measured (deterministic): Jacobi 644, Anderson m=1 622, m=5 216, m=10 125, adaptive
+    // Chebyshev 132 (the true rho's fixed Chebyshev: under 215, the test above).
+    for (spec, factor) in [
+        ("jacobi-1+anderson:m=1", 1),
+        ("jacobi-1+anderson:m=5", 2),
+        ("jacobi-1+anderson:m=10", 4),
+        ("jacobi-1+chebyshev:rho=adaptive", 4),
+    ] {
+        let mut solver = from_spec(spec).unwrap();
+        let accelerated = iterations_to(1e-8, solver.accelerator_mut());
+        assert!(
+            factor * accelerated <= jacobi,
+            "{spec}: {accelerated} iterations against Jacobi's {jacobi}"
         );
     }
 }
@@ -260,12 +282,17 @@ const EVERY_SOLVER: &[&str] = &[
     "ldlt",
     "chebyshev",
     "ldlt+chebyshev",
+    "chebyshev:rho=adaptive",
+    "jacobi-1+anderson",
 ];
 
 /// Solvers whose global step is exact (or solved to a tight tolerance): they run the same
 /// outer iteration as `ldlt` and differ from it only by the inner tolerance.
 fn exact_global_step(spec: &str) -> bool {
-    !matches!(spec, "cg-1" | "jacobi-1" | "chebyshev")
+    !matches!(
+        spec,
+        "cg-1" | "jacobi-1" | "chebyshev" | "chebyshev:rho=adaptive" | "jacobi-1+anderson"
+    )
 }
 
 /// Every solver, both formulations, 30 steps of dam_break_small from the same start with the
@@ -580,4 +607,68 @@ fn a_value_outside_the_declared_range_is_a_bad_value() {
         }
     }
     assert!(registry.build("damped-jacobi:omega=1").is_ok());
+}
+
+/// `chebyshev:rho=adaptive` runs a step it does not accelerate (no rho in its record)
+/// exactly as `jacobi-1` does: from the same state, the same bits.
+#[test]
+fn adaptive_chebyshev_leaves_an_easy_step_as_jacobi_1_computes_it() {
+    let sc = scene("dam_break_small.json", "selection");
+    let mut plain = World::build(&sc).unwrap().into_stepper().unwrap();
+    let mut adaptive = World::build(&sc).unwrap().into_stepper().unwrap();
+    let (mut jacobi, mut chebyshev) = (
+        from_spec("jacobi-1").unwrap(),
+        from_spec("chebyshev:rho=adaptive").unwrap(),
+    );
+    let mut unaccelerated = 0;
+    for _ in 0..20 {
+        let a = plain.step(&mut jacobi).unwrap();
+        let b = adaptive.step(&mut chebyshev).unwrap();
+        if b.rho.is_some() {
+            break;
+        }
+        unaccelerated += 1;
+        assert_eq!(a.outer_iterations, b.outer_iterations, "step {}", a.step);
+        let bits = |s: &Stepper| -> Vec<u64> {
+            let x = s.fluid().positions_by_id();
+            x.iter()
+                .flat_map(|p| p.iter().map(|c| c.to_bits()))
+                .collect()
+        };
+        assert!(bits(&plain) == bits(&adaptive), "step {}", a.step);
+    }
+    assert!(unaccelerated > 0, "the first step of a dam at rest is easy");
+}
+
+/// The new accelerators give the same bits on 1 and 2 threads.
+#[test]
+fn anderson_and_adaptive_chebyshev_are_thread_count_independent() {
+    let sc = scene("dam_break_small.json", "selection");
+    for spec in ["jacobi-1+anderson:m=5", "chebyshev:rho=adaptive"] {
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut sim = World::build(&sc).unwrap().into_stepper().unwrap();
+                let mut solver = from_spec(spec).unwrap();
+                let iterations: Vec<usize> = (0..8)
+                    .map(|_| sim.step(&mut solver).unwrap().outer_iterations)
+                    .collect();
+                let x = sim.fluid().positions_by_id();
+                let bits: Vec<u64> = x
+                    .iter()
+                    .flat_map(|p| p.iter().map(|c| c.to_bits()))
+                    .collect();
+                (iterations, bits)
+            })
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one.0, two.0, "{spec}");
+        assert!(
+            one.1 == two.1,
+            "{spec}: positions differ between 1 and 2 threads"
+        );
+    }
 }

@@ -180,7 +180,9 @@ pub fn parse_grid(text: &str) -> Result<Grid, String> {
     if n > 10_000 {
         return Err(format!("'{text}' has {n} points; at most 10,000"));
     }
-    Ok(Grid((0..n).map(|k| from + step * k as f64).collect()))
+    // Rounded to 12 decimals, so that 0.77 + 2 * 0.03 is written 0.83 in specs and reports.
+    let value = |k: usize| ((from + step * k as f64) * 1e12).round() / 1e12;
+    Ok(Grid((0..n).map(value).collect()))
 }
 
 #[cfg(test)]
@@ -222,6 +224,9 @@ mod tests {
         let Grid(g) = parse_grid("0.80:0.99:0.01").unwrap();
         assert_eq!(g.len(), 20);
         assert!((g[19] - 0.99).abs() < 1e-12);
+        let Grid(g) = parse_grid("0.77:0.98:0.03").unwrap();
+        assert_eq!(g[2].to_string(), "0.83", "written as the user would: {g:?}");
+        assert_eq!(parse_grid("1:3:1").unwrap().0, [1.0, 2.0, 3.0]);
         assert!(parse_grid("0.9:0.8:0.01").is_err());
         assert!(parse_grid("0.8:0.9:0").is_err());
         assert!(parse_grid("0.8:0.9").is_err());

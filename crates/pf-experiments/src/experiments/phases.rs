@@ -1,5 +1,6 @@
 //! A run cut into windows of simulated time (docs/design.md §5): per window the cost, the
-//! iterations, the steps at `K_max`, the density error, escapes and the largest speed, so
+//! iterations, the steps at `K_max`, the density error, escapes, the walls' contacts and the
+//! largest speed, so
 //! a whole run shows where solvers differ.
 
 use crate::schema::compare::Phase;
@@ -31,6 +32,7 @@ pub fn phases(rows: &[StepRow], window_s: f64) -> Vec<Phase> {
                     .count(),
                 density_error_mean: mean(steps.iter().map(|r| r.density_error_mean)),
                 max_escaped: steps.iter().map(|r| r.escaped).max().unwrap_or(0),
+                wall_contacts: steps.iter().map(|r| r.wall_contacts).sum(),
                 max_speed_m_s: steps.iter().map(|r| r.max_speed_m_s).fold(0.0, f64::max),
             })
         })

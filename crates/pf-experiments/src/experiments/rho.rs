@@ -10,7 +10,7 @@ pub fn with_rho(registry: &Registry, spec: &str, rho: f64) -> Result<String> {
     with_rho_text(registry, spec, &rho.to_string())
 }
 
-/// [`with_rho`] with the value as written (`auto` or a number).
+/// [`with_rho`] with the value as written (`auto`, `adaptive` or a number).
 pub fn with_rho_text(registry: &Registry, spec: &str, rho: &str) -> Result<String> {
     let resolved = registry.resolve(spec).context("--solver")?;
     if !resolved.is_accelerated() {
@@ -18,13 +18,27 @@ pub fn with_rho_text(registry: &Registry, spec: &str, rho: &str) -> Result<Strin
             "--solver '{spec}': not Chebyshev-accelerated (use chebyshev or <backend>+chebyshev)"
         );
     }
+    with_param(registry, spec, "rho", rho)
+}
+
+/// `spec` with `name=value` added to its last part (the accelerator if there is one, else
+/// the backend); an error if the part sets it already or the registry refuses the result
+/// (an unknown parameter, a value out of its range).
+pub fn with_param(registry: &Registry, spec: &str, name: &str, value: &str) -> Result<String> {
     let last = spec.rsplit('+').next().unwrap_or(spec);
-    if last.contains("rho=") {
-        bail!("--solver '{spec}': rho is what is searched; leave it out of the spec");
+    let sets = last.split_once(':').is_some_and(|(_, params)| {
+        params
+            .split(',')
+            .any(|kv| kv.split('=').next() == Some(name))
+    });
+    if sets {
+        bail!("--solver '{spec}': {name} is what is varied; leave it out of the spec");
     }
     let sep = if last.contains(':') { ',' } else { ':' };
-    let out = format!("{spec}{sep}rho={rho}");
-    registry.resolve(&out).context("--solver")?;
+    let out = format!("{spec}{sep}{name}={value}");
+    registry
+        .resolve(&out)
+        .with_context(|| format!("--solver '{spec}' with {name}={value}"))?;
     Ok(out)
 }
 
@@ -149,6 +163,21 @@ mod tests {
         );
         assert!(with_rho(&builtin, "cg", 0.9).is_err());
         assert!(with_rho(&builtin, "chebyshev:rho=0.8", 0.9).is_err());
+        assert_eq!(
+            with_param(&builtin, "jacobi-1+anderson", "m", "3").unwrap(),
+            "jacobi-1+anderson:m=3"
+        );
+        assert_eq!(
+            with_param(&builtin, "chebyshev:rho=adaptive", "gate", "2").unwrap(),
+            "chebyshev:rho=adaptive,gate=2"
+        );
+        let unknown = with_param(&builtin, "chebyshev", "m", "3").unwrap_err();
+        assert!(
+            format!("{unknown:#}").contains("has no parameter 'm'"),
+            "{unknown:#}"
+        );
+        assert!(with_param(&builtin, "chebyshev:S=1", "S", "2").is_err());
+        assert!(with_param(&builtin, "jacobi-1+anderson", "m", "0").is_err());
         assert_eq!(unaccelerated("chebyshev:S=0"), "jacobi-1");
         assert_eq!(unaccelerated("ldlt+chebyshev"), "ldlt");
     }

@@ -1,6 +1,6 @@
 //! `pfbench stability` as a plan and a collector: every scene of a suite directory with
-//! every solver, in each formulation, plus a grid of Chebyshev parameters on the suite's
-//! `base.json`; a verdict per run (stable, degraded, diverged, failed) from its steps. No run
+//! every solver, in each formulation, plus a grid of accelerator parameters (Chebyshev's,
+//! then Anderson's history) on the suite's `base.json`; a verdict per run (stable, degraded, diverged, failed) from its steps. No run
 //! can stop the suite: a diverged or failed run is recorded and the next runs.
 
 use std::path::{Path, PathBuf};
@@ -28,10 +28,12 @@ use crate::schema::stability::{
 use crate::schema::status::RunStatus;
 use crate::schema::steps::StepRow;
 
-/// The solvers a suite runs by default: every backend, and Chebyshev.
-pub const STABILITY_SOLVERS: &str = "diagonal,cg,cg-1,jacobi,jacobi-1,ldlt,chebyshev";
+/// The solvers a suite runs by default: every backend, Chebyshev with a fixed and with an
+/// adaptive rho, and Anderson.
+pub const STABILITY_SOLVERS: &str =
+    "diagonal,cg,cg-1,jacobi,jacobi-1,ldlt,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson";
 
-/// The Chebyshev parameter grid run on the suite's `base.json`.
+/// The Chebyshev part of the parameter grid run on the suite's `base.json`: rho.
 pub const GRID_RHO: [&str; 4] = ["0.9", "0.99", "0.999", "0.9999"];
 /// The grid's schedules.
 pub const GRID_SCHEDULE: [&str; 2] = ["golub-varga", "wscg"];
@@ -39,11 +41,13 @@ pub const GRID_SCHEDULE: [&str; 2] = ["golub-varga", "wscg"];
 pub const GRID_S: [&str; 3] = ["0", "5", "10"];
 /// The grid's under-relaxations.
 pub const GRID_GAMMA: [&str; 2] = ["0.6", "1"];
+/// The Anderson histories of the grid.
+pub const GRID_ANDERSON_M: [&str; 4] = ["1", "3", "5", "10"];
 
 /// Options of `pfbench stability`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct StabilityArgs {
-    /// The suite: a directory of scene files (the Chebyshev grid runs on its base.json).
+    /// The suite: a directory of scene files (the accelerator grid runs on its base.json).
     #[arg(long, default_value = "bench-scenes/stability")]
     pub suite: PathBuf,
     /// Solver specs, comma-separated (as for `compare`).
@@ -55,7 +59,7 @@ pub struct StabilityArgs {
     /// Steps per run; default: each scene's `steps`.
     #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
-    /// Leave out the Chebyshev parameter grid.
+    /// Leave out the accelerator parameter grid.
     #[arg(long)]
     pub no_grid: bool,
     /// Bound on the mean density error over the second half of a run (fraction of rho0).
@@ -163,7 +167,7 @@ fn suite_files(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-/// Every spec of the Chebyshev grid.
+/// Every spec of the grid: Chebyshev's parameters, then Anderson's history.
 pub fn grid_specs() -> Vec<String> {
     let mut specs = Vec::new();
     for rho in GRID_RHO {
@@ -177,6 +181,7 @@ pub fn grid_specs() -> Vec<String> {
             }
         }
     }
+    specs.extend(GRID_ANDERSON_M.map(|m| format!("jacobi-1+anderson:m={m}")));
     specs
 }
 

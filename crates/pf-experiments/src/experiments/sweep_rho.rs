@@ -1,5 +1,6 @@
 //! `pfbench sweep-rho` as a plan and a collector (the paper's Figure 4): mean time per step
-//! of the first N steps against Chebyshev's rho, a case per rho and one with `rho=auto`.
+//! of the first N steps against Chebyshev's rho, a case per rho and one with `rho=auto`; or
+//! against any other numeric parameter of the solver's last part (`--param S`, `m`, `gate`).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -8,7 +9,7 @@ use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
 use super::options::{Grid, OutputArgs, at_least_one, parse_grid};
-use super::rho::{argmin, with_rho, with_rho_text};
+use super::rho::{argmin, with_param, with_rho_text};
 use super::setup::Setup;
 use super::stats::spread_of;
 use crate::execute::runner::Results;
@@ -26,10 +27,13 @@ use crate::schema::sweep::{SweepBest, SweepPoint, SweepReport};
 pub struct SweepArgs {
     /// Scene file (JSON).
     pub scene: PathBuf,
-    /// The rho values, `FROM:TO:STEP` (both ends included).
-    #[arg(long, default_value = "0.80:0.99:0.01", value_parser = parse_grid)]
-    pub rho: Grid,
-    /// The Chebyshev-accelerated solver; rho is added to its spec.
+    /// The values, `FROM:TO:STEP` (both ends included); for rho, by default 0.80:0.99:0.01.
+    #[arg(long, alias = "rho", value_parser = parse_grid)]
+    pub values: Option<Grid>,
+    /// The parameter swept, of the solver's last part (the accelerator if there is one).
+    #[arg(long, default_value = "rho")]
+    pub param: String,
+    /// The solver; the parameter is added to its spec.
     #[arg(long, default_value = "chebyshev")]
     pub solver: String,
     /// Time steps per run (the mean is over these, after the warm-up).
@@ -38,8 +42,8 @@ pub struct SweepArgs {
     /// Steps left out of the timing figures.
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
-    /// Trials per rho, interleaved (every rho once, then again, ...); the sweep's figure is
-    /// the median over them.
+    /// Trials per value, interleaved (every value once, then again, ...); the sweep's figure
+    /// is the median over them.
     #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     pub repeat: usize,
     /// Threads, output directory, --force, --resume, --quiet.
@@ -57,11 +61,11 @@ pub struct SweepOutcome {
 
 /// A sweep's point from its cases' summaries (the first trial's figures, every trial's
 /// mean ms per step).
-pub fn point(rho: f64, trials: &[&CaseSummary]) -> SweepPoint {
+pub fn point(value: f64, trials: &[&CaseSummary]) -> SweepPoint {
     let s = trials[0];
     let means: Vec<f64> = trials.iter().map(|t| t.figures.mean_ms_per_step).collect();
     SweepPoint {
-        rho,
+        value,
         spec: s.case.as_ref().map_or(String::new(), |c| c.solver.clone()),
         status: s.status,
         message: s.message.clone(),
@@ -72,14 +76,12 @@ pub fn point(rho: f64, trials: &[&CaseSummary]) -> SweepPoint {
     }
 }
 
-/// The summaries of the trials of `id` that ran.
-fn trials<'a>(results: &'a Results, id: &str, repeat: usize) -> Vec<&'a CaseSummary> {
-    (0..repeat)
-        .filter_map(|k| results.get(&format!("{id}-r{k}")))
-        .collect()
+/// The summaries of the trials that ran, trial `k` being case `id(k)`.
+fn trials(results: &Results, id: impl Fn(usize) -> String, repeat: usize) -> Vec<&CaseSummary> {
+    (0..repeat).filter_map(|k| results.get(&id(k))).collect()
 }
 
-/// How the sweep and the search run each rho.
+/// How the sweep and the search run each value.
 pub struct RhoRuns<'a> {
     /// The scene file.
     pub scene: &'a std::path::Path,
@@ -92,36 +94,45 @@ pub struct RhoRuns<'a> {
 }
 
 impl RhoRuns<'_> {
-    /// The case running `spec`, labelled with its rho.
-    pub fn case(&self, id: String, rho: &str, spec: &str) -> Case {
+    /// The case running `spec`, labelled `label`.
+    pub fn case(&self, id: String, label: String, spec: &str) -> Case {
         let scene = SceneSource::File(self.scene.into());
-        Case::simulate(
-            id,
-            format!("rho = {rho}"),
-            scene,
-            spec,
-            self.steps,
-            self.threads,
-        )
-        .with_warmup(self.warmup)
+        Case::simulate(id, label, scene, spec, self.steps, self.threads).with_warmup(self.warmup)
     }
+}
+
+/// The rho values of Figure 4.
+const DEFAULT_RHO: &str = "0.80:0.99:0.01";
+
+/// The case id of trial `k` of `name = value` (`rho-0.9250-r0`).
+fn point_id(name: &str, value: f64, k: usize) -> String {
+    crate::output::dir::path_safe(&format!("{name}-{value:.4}-r{k}"))
 }
 
 /// Runs `pfbench sweep-rho`.
 pub fn sweep_rho(args: &SweepArgs, registry: &Arc<Registry>) -> Result<SweepOutcome> {
     let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
-    let specs: Vec<(f64, String)> = args
-        .rho
-        .0
+    let name = args.param.as_str();
+    let values = match (&args.values, name) {
+        (Some(Grid(v)), _) => v.clone(),
+        (None, "rho") => parse_grid(DEFAULT_RHO).map_err(anyhow::Error::msg)?.0,
+        (None, _) => bail!("--values: give the values of {name} (FROM:TO:STEP)"),
+    };
+    let specs: Vec<(f64, String)> = values
         .iter()
-        .map(|&rho| {
-            if !(rho > 0.0 && rho < 1.0) {
-                bail!("--rho: {rho} is outside (0, 1)");
-            }
-            Ok((rho, with_rho(registry, &args.solver, rho)?))
+        .map(|&v| {
+            let value = v.to_string();
+            let spec = match name {
+                "rho" => with_rho_text(registry, &args.solver, &value)?,
+                _ => with_param(registry, &args.solver, name, &value)?,
+            };
+            Ok((v, spec))
         })
         .collect::<Result<_>>()?;
-    let auto_spec = with_rho_text(registry, &args.solver, "auto")?;
+    let auto_spec = match name {
+        "rho" => Some(with_rho_text(registry, &args.solver, "auto")?),
+        _ => None,
+    };
     let mut setup = Setup::open(&args.output, &scene.name, "sweep-rho", registry, None)?;
     let runs = RhoRuns {
         scene: &args.scene,
@@ -131,14 +142,14 @@ pub fn sweep_rho(args: &SweepArgs, registry: &Arc<Registry>) -> Result<SweepOutc
     };
     let mut cases: Vec<Case> = Vec::new();
     for k in 0..args.repeat {
-        for (rho, spec) in &specs {
-            let case = runs.case(format!("rho-{rho:.4}-r{k}"), &format!("{rho:.4}"), spec);
+        for (v, spec) in &specs {
+            let case = runs.case(point_id(name, *v, k), format!("{name} = {v:.4}"), spec);
             cases.push(case.with_repeat(k));
         }
-        cases.push(
-            runs.case(format!("rho-auto-r{k}"), "auto", &auto_spec)
-                .with_repeat(k),
-        );
+        if let Some(auto) = &auto_spec {
+            let case = runs.case(format!("rho-auto-r{k}"), "rho = auto".into(), auto);
+            cases.push(case.with_repeat(k));
+        }
     }
     let results = setup.runner.run(&Plan::new("sweep-rho", cases))?;
     if results.interrupted {
@@ -158,13 +169,14 @@ fn collect(
     results: &Results,
     setup: &Setup,
 ) -> SweepReport {
+    let name = args.param.as_str();
     let points: Vec<SweepPoint> = specs
         .iter()
-        .map(|(rho, _)| (rho, trials(results, &format!("rho-{rho:.4}"), args.repeat)))
+        .map(|(v, _)| (v, trials(results, |k| point_id(name, *v, k), args.repeat)))
         .filter(|(_, t)| !t.is_empty())
-        .map(|(rho, t)| point(*rho, &t))
+        .map(|(v, t)| point(*v, &t))
         .collect();
-    let auto = Some(trials(results, "rho-auto", args.repeat))
+    let auto = Some(trials(results, |k| format!("rho-auto-r{k}"), args.repeat))
         .filter(|t| !t.is_empty())
         .map(|t| point(t[0].figures.rho_mean.unwrap_or(f64::NAN), &t));
     let costs: Vec<f64> = points
@@ -175,7 +187,7 @@ fn collect(
         })
         .collect();
     let best = argmin(&costs).map(|k| SweepBest {
-        rho: points[k].rho,
+        value: points[k].value,
         mean_ms_per_step: points[k].ms_per_step(),
         outer_iterations_per_step: points[k].figures.outer_iterations_per_step,
     });
@@ -187,6 +199,7 @@ fn collect(
         scene_file: args.scene.display().to_string(),
         fluid_particles: first.map_or(0, |s| s.fluid_particles),
         solver: args.solver.clone(),
+        param: args.param.clone(),
         steps: args.steps,
         warmup: args.warmup,
         repeat: args.repeat,

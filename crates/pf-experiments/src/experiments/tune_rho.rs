@@ -114,7 +114,7 @@ pub fn tune_rho(args: &TuneArgs, registry: &Arc<Registry>) -> Result<TuneOutcome
     let Search { best, .. } = golden_section(lo, hi, args.evaluations, |rho| {
         let spec = with_rho(registry, &args.solver, rho)?;
         let id = format!("eval-{}-rho-{rho:.6}", evaluations.len() + 1);
-        let case = runs.case(id.clone(), &format!("{rho:.4}"), &spec);
+        let case = runs.case(id.clone(), format!("rho = {rho:.4}"), &spec);
         let results = setup.runner.run(&Plan::new("tune-rho", vec![case]))?;
         let Some(summary) = results.get(&id) else {
             bail!("interrupted during the search");

@@ -140,8 +140,10 @@ pub fn table_rows(report: &CompareReport) -> Vec<TableRow<'_>> {
 /// A row of `sweep.csv`.
 #[derive(Serialize)]
 pub struct SweepRow<'a> {
-    /// The value, or `auto`.
-    rho: String,
+    /// The swept parameter.
+    param: &'a str,
+    /// Its value, or `auto`.
+    value: String,
     solver: &'a str,
     status: RunStatus,
     mean_ms_per_step: f64,
@@ -153,10 +155,11 @@ pub struct SweepRow<'a> {
     density_error_max: f64,
 }
 
-fn sweep_row(rho: String, p: &SweepPoint) -> SweepRow<'_> {
+fn sweep_row<'a>(param: &'a str, value: String, p: &'a SweepPoint) -> SweepRow<'a> {
     let f = &p.figures;
     SweepRow {
-        rho,
+        param,
+        value,
         solver: &p.spec,
         status: p.status,
         mean_ms_per_step: p.ms_per_step(),
@@ -169,13 +172,17 @@ fn sweep_row(rho: String, p: &SweepPoint) -> SweepRow<'_> {
     }
 }
 
-/// The rows of `sweep.csv`: every rho, then `auto`.
+/// The rows of `sweep.csv`: every value, then `auto` (rho sweeps).
 pub fn sweep_rows(report: &SweepReport) -> Vec<SweepRow<'_>> {
-    let auto = report.auto.iter().map(|p| sweep_row("auto".into(), p));
+    let param = report.param.as_str();
+    let auto = report
+        .auto
+        .iter()
+        .map(|p| sweep_row(param, "auto".into(), p));
     report
         .points
         .iter()
-        .map(|p| sweep_row(p.rho.to_string(), p))
+        .map(|p| sweep_row(param, p.value.to_string(), p))
         .chain(auto)
         .collect()
 }

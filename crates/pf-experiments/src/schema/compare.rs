@@ -59,6 +59,9 @@ pub struct Phase {
     pub density_error_mean: f64,
     /// Most escaped particles in a step.
     pub max_escaped: usize,
+    /// Particles the container's walls put back, summed over its steps.
+    #[serde(default)]
+    pub wall_contacts: usize,
     /// Largest speed (m/s).
     #[serde(with = "real")]
     pub max_speed_m_s: f64,

@@ -78,6 +78,13 @@ pub struct RunFigures {
     pub max_escaped: usize,
     /// First step with an escaped particle.
     pub first_escape_step: Option<usize>,
+    /// Particles the container's walls put back, summed over steps (0 in reports written
+    /// before it was recorded).
+    #[serde(default)]
+    pub wall_contacts: usize,
+    /// First step in which the walls put a particle back.
+    #[serde(default)]
+    pub first_wall_contact_step: Option<usize>,
     /// First step with a NaN or infinite value.
     pub first_non_finite_step: Option<usize>,
     /// First step that diverged (a non-finite value or a blown-up outer iteration).
@@ -147,6 +154,8 @@ impl RunFigures {
             max_speed_m_s: worst(|r| r.max_speed_m_s),
             max_escaped: rows.iter().map(|r| r.escaped).max().unwrap_or(0),
             first_escape_step: rows.iter().find(|r| r.escaped > 0).map(|r| r.step),
+            wall_contacts: rows.iter().map(|r| r.wall_contacts).sum(),
+            first_wall_contact_step: rows.iter().find(|r| r.wall_contacts > 0).map(|r| r.step),
             first_non_finite_step: rows.iter().find(|r| r.non_finite()).map(|r| r.step),
             first_diverged_step: rows.iter().find(|r| r.diverged()).map(|r| r.step),
         }

@@ -1,5 +1,5 @@
 //! `stability.json`: a verdict per (case, formulation, solver) of the stability suite and
-//! of the Chebyshev parameter grid (docs/design.md §5).
+//! of the accelerator parameter grid (docs/design.md §5).
 
 use serde::{Deserialize, Serialize};
 
@@ -116,7 +116,7 @@ pub struct StabilityReport {
     pub cases: Vec<CaseInfo>,
     /// Every case x formulation x solver.
     pub results: Vec<StabilityResult>,
-    /// The Chebyshev grid on the base case, per formulation, in the order run.
+    /// The accelerator grid (Chebyshev, then Anderson) on the base case, per formulation, in the order run.
     pub grid: Vec<StabilityResult>,
 }
 

@@ -56,6 +56,10 @@ pub struct StepRow {
     pub max_speed_m_s: f64,
     /// Fluid particles outside the container or inside an obstacle.
     pub escaped: usize,
+    /// Fluid particles the container's walls put back in this step (0 in steps.csv files
+    /// written before it was recorded).
+    #[serde(default)]
+    pub wall_contacts: usize,
     /// Stored entries of the backend's factorisation (0 for none).
     pub factor_entries: usize,
 }
@@ -90,6 +94,7 @@ impl StepRow {
             density_error_p99: r.density_error_p99,
             max_speed_m_s: r.max_speed,
             escaped: r.escaped,
+            wall_contacts: r.wall_contacts,
             factor_entries: r.factor_entries,
         }
     }
@@ -132,6 +137,7 @@ pub(crate) fn test_row(step: usize, h: f64, ms: f64, outer: usize) -> StepRow {
         density_error_p99: 0.0,
         max_speed_m_s: 0.0,
         escaped: 0,
+        wall_contacts: 0,
         factor_entries: 0,
     }
 }

@@ -1,5 +1,5 @@
-//! `sweep.json` (the paper's Figure 4) and `tune.json`: what `sweep-rho` and `tune-rho`
-//! measured.
+//! `sweep.json` (the paper's Figure 4, or any other parameter swept) and `tune.json`: what
+//! `sweep-rho` and `tune-rho` measured.
 
 use serde::{Deserialize, Serialize};
 
@@ -9,12 +9,12 @@ use super::metadata::Metadata;
 use super::real;
 use super::status::RunStatus;
 
-/// One rho of a sweep (or one evaluation of the tuning search).
+/// One value of a sweep (or one evaluation of the tuning search).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepPoint {
-    /// The value (for `rho=auto`: the mean of its per-step estimates).
-    #[serde(with = "real")]
-    pub rho: f64,
+    /// The swept parameter's value (for `rho=auto`: the mean of its per-step estimates).
+    #[serde(with = "real", alias = "rho")]
+    pub value: f64,
     /// The solver spec run.
     pub spec: String,
     /// How the run ended.
@@ -37,12 +37,12 @@ impl SweepPoint {
     }
 }
 
-/// The best rho of a sweep.
+/// The best value of a sweep.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SweepBest {
     /// The value.
-    #[serde(with = "real")]
-    pub rho: f64,
+    #[serde(with = "real", alias = "rho")]
+    pub value: f64,
     /// Its mean ms per step.
     #[serde(with = "real")]
     pub mean_ms_per_step: f64,
@@ -65,20 +65,25 @@ pub struct SweepReport {
     pub scene_file: String,
     /// Fluid particles.
     pub fluid_particles: usize,
-    /// The solver spec rho was added to.
+    /// The solver spec the parameter was added to.
     pub solver: String,
+    /// The swept parameter of the solver's last part (`rho` in reports before it was
+    /// recorded).
+    #[serde(default = "rho")]
+    pub param: String,
     /// Steps per run.
     pub steps: usize,
     /// Warm-up steps left out.
     pub warmup: usize,
-    /// Trials per rho (1 in version 0 reports).
+    /// Trials per value (1 in version 0 reports).
     #[serde(default = "one")]
     pub repeat: usize,
-    /// Every rho, in order.
+    /// Every value, in order.
     pub points: Vec<SweepPoint>,
     /// The completed run with the smallest mean ms per step.
     pub best: Option<SweepBest>,
-    /// The same solver with `rho=auto` (the online estimate), for comparison.
+    /// The same solver with `rho=auto` (the online estimate), for comparison (rho sweeps
+    /// only).
     pub auto: Option<SweepPoint>,
     /// The scene as run.
     pub scene: serde_json::Value,
@@ -124,4 +129,8 @@ pub struct TuneReport {
 
 fn one() -> usize {
     1
+}
+
+fn rho() -> String {
+    "rho".into()
 }

@@ -58,7 +58,7 @@ pub fn stability_charts(report: &StabilityReport) -> Vec<Chart> {
         let specs = report.grid_specs();
         charts.push(Chart {
             stem: "stability_chebyshev".into(),
-            title: "Stability: Chebyshev parameters on the base case".into(),
+            title: "Stability: accelerator parameters on the base case".into(),
             x_label: String::new(),
             y_label: String::new(),
             body: Body::Matrix {

@@ -1,11 +1,17 @@
-//! A rho sweep's charts, built from its report alone: cost and outer iterations against rho.
+//! A sweep's charts, built from its report alone: cost and outer iterations against the
+//! swept parameter (rho for the paper's Figure 4).
 
 use super::super::chart::{Body, Chart, Mark, Series};
 use crate::render::markdown::numbers::thousands;
 use crate::schema::sweep::{SweepPoint, SweepReport};
 
-/// Mean ms per step and outer iterations per step against rho, the minimum marked.
+/// Mean ms per step and outer iterations per step against the parameter, the minimum marked.
 pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {
+    let name = report.param.as_str();
+    let x_label = match name {
+        "rho" => "rho (spectral radius estimate)".to_string(),
+        _ => name.to_string(),
+    };
     let what = format!(
         "{} ({} particles), {}, first {} steps",
         report.scene_name,
@@ -15,23 +21,24 @@ pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {
     );
     let curve = |f: &dyn Fn(&SweepPoint) -> f64, name: &str| Series {
         name: name.into(),
-        points: report.points.iter().map(|p| (p.rho, f(p))).collect(),
+        points: report.points.iter().map(|p| (p.value, f(p))).collect(),
         line: true,
         x_bars: Vec::new(),
     };
-    let mut ms_series = vec![curve(&|p| p.ms_per_step(), "fixed rho")];
-    let mut it_series = vec![curve(&|p| p.figures.outer_iterations_per_step, "fixed rho")];
+    let fixed = format!("fixed {name}");
+    let mut ms_series = vec![curve(&|p| p.ms_per_step(), &fixed)];
+    let mut it_series = vec![curve(&|p| p.figures.outer_iterations_per_step, &fixed)];
     // rho = auto is one run: a level line across the sweep, named with its mean estimate.
     if let Some(auto) = &report.auto {
         let (lo, hi) = report
             .points
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.rho), hi.max(p.rho))
+                (lo.min(p.value), hi.max(p.value))
             });
-        let name = format!("rho = auto (mean estimate {:.3})", auto.rho);
+        let label = format!("rho = auto (mean estimate {:.3})", auto.value);
         let level = |v: f64| Series {
-            name: name.clone(),
+            name: label.clone(),
             points: vec![(lo, v), (hi, v)],
             line: true,
             x_bars: Vec::new(),
@@ -40,14 +47,17 @@ pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {
         it_series.push(level(auto.figures.outer_iterations_per_step));
     }
     let mark = report.best.as_ref().map(|b| Mark {
-        at: (b.rho, b.mean_ms_per_step),
-        label: format!("  min at rho = {:.3}: {:.1} ms", b.rho, b.mean_ms_per_step),
+        at: (b.value, b.mean_ms_per_step),
+        label: format!(
+            "  min at {name} = {:.3}: {:.1} ms",
+            b.value, b.mean_ms_per_step
+        ),
     });
     vec![
         Chart {
             stem: "sweep_ms".into(),
-            title: format!("Mean time per step against rho: {what}"),
-            x_label: "rho (spectral radius estimate)".into(),
+            title: format!("Mean time per step against {name}: {what}"),
+            x_label: x_label.clone(),
             y_label: format!(
                 "mean wall time per step (ms, {} threads)",
                 report.metadata.threads
@@ -61,8 +71,8 @@ pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {
         },
         Chart {
             stem: "sweep_iterations".into(),
-            title: format!("Outer iterations per step against rho: {what}"),
-            x_label: "rho (spectral radius estimate)".into(),
+            title: format!("Outer iterations per step against {name}: {what}"),
+            x_label,
             y_label: "outer iterations per step".into(),
             body: Body::Series {
                 series: it_series,

@@ -184,14 +184,14 @@ fn phase_table(s: &mut String, report: &CompareReport) {
         );
         let _ = writeln!(
             s,
-            "| solver | simulated time (s) | steps | ms/step | outer it./step | steps at K_max | density error mean | escaped | max speed (m/s) |"
+            "| solver | simulated time (s) | steps | ms/step | outer it./step | steps at K_max | density error mean | escaped | wall contacts | max speed (m/s) |"
         );
-        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|");
+        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
         for run in runs {
             for p in &run.phases {
                 let _ = writeln!(
                     s,
-                    "| {} | {:.2}-{:.2} | {} | {:.1} | {:.2} | {} | {:.3}% | {} | {:.2} |",
+                    "| {} | {:.2}-{:.2} | {} | {:.1} | {:.2} | {} | {:.3}% | {} | {} | {:.2} |",
                     run.solver.spec,
                     p.start_s,
                     p.end_s,
@@ -201,6 +201,7 @@ fn phase_table(s: &mut String, report: &CompareReport) {
                     p.steps_at_max_iterations,
                     100.0 * p.density_error_mean,
                     p.max_escaped,
+                    p.wall_contacts,
                     p.max_speed_m_s
                 );
             }

@@ -1,5 +1,5 @@
 //! `stability.md`, read from the suite's report only: the case x solver matrix, the bounds,
-//! the reasons, the Chebyshev grid.
+//! the reasons, the accelerator grid (Chebyshev, Anderson).
 
 use std::fmt::Write as _;
 
@@ -24,7 +24,7 @@ pub fn matrix_markdown(report: &StabilityReport) -> String {
     s
 }
 
-/// The whole `stability.md`: the matrix, the bounds, the reasons, the Chebyshev grid.
+/// The whole `stability.md`: the matrix, the bounds, the reasons, the accelerator grid.
 pub fn stability_markdown(report: &StabilityReport) -> String {
     let m = &report.metadata;
     let b = &report.bounds;
@@ -74,12 +74,12 @@ pub fn stability_markdown(report: &StabilityReport) -> String {
     s
 }
 
-/// The Chebyshev grid's table: a row per spec, a verdict per formulation.
+/// The accelerator grid's table: a row per spec, a verdict per formulation.
 fn grid_markdown(s: &mut String, report: &StabilityReport) {
     if report.grid.is_empty() {
         return;
     }
-    let _ = writeln!(s, "\n## Chebyshev parameters on `base`\n");
+    let _ = writeln!(s, "\n## Accelerator parameters on `base`\n");
     let _ = writeln!(
         s,
         "| spec | {} | outer it./step ({}) |",

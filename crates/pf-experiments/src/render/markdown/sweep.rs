@@ -4,15 +4,16 @@ use std::fmt::Write as _;
 
 use crate::schema::sweep::{SweepReport, TuneReport};
 
-/// The sweep's table, its best rho and the `rho=auto` run.
+/// The sweep's table, its best value and the `rho=auto` run.
 pub fn sweep_text(report: &SweepReport) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "rho      ms/step  outer it./step  status");
+    let name = &report.param;
+    let _ = writeln!(s, "{name:<8} ms/step  outer it./step  status");
     for p in &report.points {
         let _ = writeln!(
             s,
             "{:<8.4} {:>7.2}  {:>14.2}  {}",
-            p.rho,
+            p.value,
             p.ms_per_step(),
             p.figures.outer_iterations_per_step,
             p.status.name()
@@ -22,12 +23,12 @@ pub fn sweep_text(report: &SweepReport) -> String {
         Some(b) => {
             let _ = writeln!(
                 s,
-                "best rho = {:.4}: {:.2} ms per step, {:.2} outer iterations per step",
-                b.rho, b.mean_ms_per_step, b.outer_iterations_per_step
+                "best {name} = {:.4}: {:.2} ms per step, {:.2} outer iterations per step",
+                b.value, b.mean_ms_per_step, b.outer_iterations_per_step
             );
         }
         None => {
-            let _ = writeln!(s, "no run completed; no best rho");
+            let _ = writeln!(s, "no run completed; no best {name}");
         }
     }
     if let Some(a) = &report.auto {
@@ -62,7 +63,7 @@ pub fn tune_text(report: &TuneReport) -> String {
         let _ = writeln!(
             s,
             "  rho = {:.4}: {:.2} ms/step, {:.2} outer it./step ({})",
-            p.rho,
+            p.value,
             p.figures.mean_ms_per_step,
             p.figures.outer_iterations_per_step,
             p.status.name()

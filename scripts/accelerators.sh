@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The accelerators side by side (issue 14): the unaccelerated `jacobi-1`, fixed-rho
+# Chebyshev (the paper's 0.925, and each scene's best fixed rho from a coarse sweep),
+# `chebyshev:rho=adaptive` (no test run) and Anderson (`jacobi-1+anderson`, m = 5), on the
+# same cases under the same stop rule, 2 threads, fixed 2 ms steps. STAGE selects a part:
+#   sweeps   coarse rho sweeps (0.77-0.98, step 0.03) per paper scene -> results/accelerators/rho_<scene>/
+#   table    Table 1's 80 steps, the four paper scenes, 3,3,1,1 trials -> results/accelerators/table/
+#   whole    2 s of the 30k and 88k dam breaks                        -> results/accelerators/whole/
+#   centered the 30k dam break in the centered formulation, ldlt and cg under each accelerator
+#   params   sweeps of Anderson's m and the adaptive gate on the 88k dam break
+# (default: all, in that order). BEST="r30 r88 r128 r298" passes the best fixed rho per scene
+# to `table` and `whole` (default: read from the sweeps' sweep.json).
+# On a 2-core machine: sweeps ~35 min, table ~60 min, whole several hours, centered ~30 min,
+# params ~20 min.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -p pf-bench
+bin=./target/release/pfbench
+out=results/accelerators
+scenes=(dam_break_30k dam_break_88k double_dam_break_128k obstacle_298k)
+stages=${STAGE:-"sweeps table whole centered params"}
+best_of() { python3 -c "import json,sys; print(round(json.load(open(sys.argv[1]))['best']['value'], 4))" "$out/rho_$1/sweep.json"; }
+solvers_for() { # the solvers of a scene: its best fixed rho beside the rest
+  echo "jacobi-1,chebyshev,chebyshev:rho=$1,chebyshev:rho=adaptive,jacobi-1+anderson"
+}
+for stage in $stages; do
+  case $stage in
+  sweeps)
+    for s in "${scenes[@]}"; do
+      $bin sweep-rho "bench-scenes/$s.json" --values 0.77:0.98:0.03 --steps 80 --threads 2 \
+        --out "$out/rho_$s" --force --quiet
+    done ;;
+  table)
+    best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
+    for i in "${!scenes[@]}"; do
+      s=${scenes[$i]}
+      $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
+        --tau 1e-3,3e-3,1e-2 --steps 80 --time-step fixed:0.002 --repeat "$([ "$i" -lt 2 ] && echo 3 || echo 1)" \
+        --threads 2 --out "$out/table/$s" --resume --quiet
+    done ;;
+  whole)
+    best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
+    for i in 0 1; do
+      s=${scenes[$i]}
+      $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
+        --tau 1e-3 --duration 2 --time-step fixed:0.002 --repeat 1 --threads 2 \
+        --out "$out/whole/$s" --resume --quiet
+    done ;;
+  centered)
+    $bin compare bench-scenes/dam_break_30k.json --formulation centered \
+      --solvers "ldlt,ldlt+chebyshev,ldlt+chebyshev:rho=adaptive,ldlt+anderson,jacobi-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson" \
+      --tau 1e-3 --steps 80 --repeat 1 --threads 2 --out "$out/centered" --resume --quiet ;;
+  params)
+    $bin sweep-rho bench-scenes/dam_break_88k.json --solver jacobi-1+anderson --param m \
+      --values 1:10:1 --steps 80 --threads 2 --out "$out/anderson_m" --force --quiet
+    $bin sweep-rho bench-scenes/dam_break_88k.json --solver chebyshev:rho=adaptive --param gate \
+      --values 0:6:1 --steps 80 --threads 2 --out "$out/adaptive_gate" --force --quiet ;;
+  *) echo "unknown stage '$stage'" >&2; exit 2 ;;
+  esac
+done
