@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # The paper's Table 1: its four scenes, its six solvers, 80 steps of a fixed 2 ms from the
 # same start state under the same stop rule (tau = 1e-3, K_max = 100; 3e-3 and 1e-2 as
-# further points of the accuracy-against-time plots), REPEAT trials each (default 3),
-# interleaved, a reference run per scene (the exact diagonal solve at tau = 1e-5), 2
-# threads. Writes results/table1/ (table.md, table.csv, table.json, plan.json, cases/,
-# plots). SCENES="..." runs a subset, OUT=DIR writes elsewhere, REPEAT=N sets the trials.
-# On a 2-core machine, 3 trials: about 18 minutes for dam_break_30k and dam_break_88k; the
-# 128k and 298k scenes add about 25 and 60 minutes.
+# further points of the accuracy-against-time plots), REPEAT trials each, interleaved
+# (default 3,3,1,1: three for 30k and 88k, one for the big scenes; 3 for a SCENES subset), a
+# reference run per scene (the exact diagonal solve at tau = 1e-5), 2 threads. Writes
+# results/table1/ (table.md, table.csv, table.json, plan.json, cases/, plots). SCENES="..."
+# runs a subset, OUT=DIR writes elsewhere, REPEAT=N (or one count per scene) sets the trials.
+# On a 2-core machine: about 18 minutes for dam_break_30k and dam_break_88k with 3 trials;
+# the 128k and 298k scenes with one trial add about 12 and 23 minutes (35 measured).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p pf-bench
 scenes=${SCENES:-"dam_break_30k dam_break_88k double_dam_break_128k obstacle_298k"}
+repeat=${REPEAT:-$([ -z "${SCENES:-}" ] && echo 3,3,1,1 || echo 3)}
 files=()
 for s in $scenes; do files+=("bench-scenes/$s.json"); done
 ./target/release/pfbench compare "${files[@]}" --tau 1e-3,3e-3,1e-2 --steps 80 \
-  --time-step fixed:0.002 --repeat "${REPEAT:-3}" --threads 2 \
+  --time-step fixed:0.002 --repeat "$repeat" --threads 2 \
   --out "${OUT:-results/table1}" --force
