@@ -21,7 +21,7 @@
 //!    `lambda = rho (a + 1/a) / 2` (eq. 3.8 of docs/design.md, the asymptotic rate of
 //!    `T_t(lambda / rho) / T_t(1 / rho)`); rho becomes `lambda` and the schedule restarts.
 //! 5. **Back off on overshoot.** When the residual grows (the schedule's restart), rho moves
-//!    half way back to `q`.
+//!    half way back to `q` (at most [`RHO_MAX`]).
 
 /// Plain iterations after which the last ratio is taken even if it has not settled.
 pub const PLAIN_MAX: usize = 6;
@@ -107,8 +107,9 @@ impl AdaptiveRho {
     /// A new step with the stop rule's tolerance `tau d` (m): the lift learns from the step
     /// that ended, the rest starts over.
     pub fn begin_step(&mut self, tolerance: f64) {
-        if let Some(q) = self.settled.filter(|q| *q > 0.0) {
-            let lift = (self.rho / q).clamp(1.0, LIFT_MAX);
+        let lift = self.settled.map(|q| self.rho / q).filter(|l| l.is_finite());
+        if let Some(lift) = lift {
+            let lift = lift.clamp(1.0, LIFT_MAX);
             let w = self.params.smoothing;
             self.lift = (1.0 - w) * self.lift + w * lift;
         }
@@ -153,7 +154,8 @@ impl AdaptiveRho {
             return None;
         }
         self.settled = Some(last);
-        self.rho = (self.lift * last).clamp(last, RHO_MAX);
+        // A settled ratio above RHO_MAX starts at RHO_MAX (clamp's bounds must be ordered).
+        self.rho = (self.lift * last).clamp(last.min(RHO_MAX), RHO_MAX);
         Some(self.rho)
     }
 
@@ -178,9 +180,11 @@ impl AdaptiveRho {
         })
     }
 
-    /// The residual grew under acceleration: rho half way back to the settled ratio.
+    /// The residual grew under acceleration: rho half way back to the settled ratio (at most
+    /// [`RHO_MAX`]).
     pub fn overshoot(&mut self) -> f64 {
-        if let Some(q) = self.settled {
+        // The floor is the settled ratio, at most RHO_MAX (a ratio above it started there).
+        if let Some(q) = self.settled.map(|q| q.min(RHO_MAX)) {
             self.rho = q + (self.rho - q) / 2.0;
         }
         self.window = None;
@@ -221,6 +225,17 @@ mod tests {
         let rho = hard.plain(0.81, 0.81e-2).unwrap();
         assert!((rho - 0.9).abs() < 1e-12, "lift 1 at the first step: {rho}");
         assert!(hard.started());
+    }
+
+    #[test]
+    fn a_ratio_above_the_largest_rho_starts_at_the_largest() {
+        // Measured on dam_break_small: a settled ratio of 0.998 (it once panicked in clamp).
+        let mut a = AdaptiveRho::new(AdaptiveParams::default());
+        a.begin_step(1e-9);
+        for r in [1.0, 0.998, 0.998 * 0.998] {
+            a.plain(r, r);
+        }
+        assert_eq!(a.rho(), RHO_MAX);
     }
 
     #[test]

@@ -672,3 +672,20 @@ fn anderson_and_adaptive_chebyshev_are_thread_count_independent() {
         );
     }
 }
+
+/// `chebyshev:rho=adaptive` through 200 steps of dam_break_small, where the plain ratio
+/// settles above the largest rho (0.998 near step 170; it once panicked there): every step
+/// finite, the run complete.
+#[test]
+fn adaptive_chebyshev_survives_a_settled_ratio_above_its_largest_rho() {
+    let sc = scene("dam_break_small.json", "selection");
+    let mut sim = World::build(&sc).unwrap().into_stepper().unwrap();
+    let mut solver = from_spec("chebyshev:rho=adaptive").unwrap();
+    let mut largest = 0.0f64;
+    for _ in 0..200 {
+        let r = sim.step(&mut solver).unwrap();
+        assert!(!r.non_finite(), "step {}", r.step);
+        largest = largest.max(r.rho.unwrap_or(0.0));
+    }
+    assert!(largest <= pf_solvers::adaptive_rho::RHO_MAX, "{largest}");
+}
