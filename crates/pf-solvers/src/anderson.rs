@@ -12,7 +12,7 @@
 use pf_core::{Accelerator, Vec3, deterministic_sum};
 use rayon::prelude::*;
 
-use crate::ops::fit;
+use crate::ops::{distance, fit};
 use crate::spec::{AcceleratorEntry, Param, Part, Range, SpecError};
 
 /// The largest history the accelerator keeps.
@@ -256,7 +256,7 @@ impl Accelerator for Anderson {
     ) -> bool {
         let n = next.len();
         self.history.fit(self.params.history, n);
-        let residual = deterministic_sum(n, |j| (next[j] - current[j]).norm_squared()).sqrt();
+        let residual = distance(next, current);
         let grew = residual > self.last_residual;
         if self.params.safeguard && self.accelerated && grew {
             // Reject X(k): continue from G(X(k-1)), the plain iterate, with a new history.

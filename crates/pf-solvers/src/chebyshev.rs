@@ -9,10 +9,11 @@
 //! with `rho = adaptive` the step decides when to start and with which rho, and raises or
 //! lowers it as it goes ([`crate::adaptive_rho`]).
 
-use pf_core::{Accelerator, Vec3, deterministic_sum, max_and_finite};
+use pf_core::{Accelerator, Vec3, max_and_finite};
 use rayon::prelude::*;
 
 use crate::adaptive_rho::{AdaptiveParams, AdaptiveRho};
+use crate::ops::distance;
 
 use crate::spec::{
     AcceleratorEntry, BackendEntry, Bound, Construct, Entry, Interval, Param, Part, Range,
@@ -330,10 +331,7 @@ impl Accelerator for Chebyshev {
     ) -> bool {
         let n = next.len();
         let (displacement, _) = max_and_finite(n, |j| (next[j] - current[j]).norm());
-        let residual = self
-            .adaptive
-            .is_some()
-            .then(|| deterministic_sum(n, |j| (next[j] - current[j]).norm_squared()).sqrt());
+        let residual = self.adaptive.is_some().then(|| distance(next, current));
         let restarted = self.advance(k, displacement, residual);
         let (omega, gamma) = (self.omega, self.params.gamma);
         // omega = gamma = 1 is the plain iterate: left as it is, bit for bit.

@@ -15,6 +15,12 @@ pub fn norm(a: &[Vec3]) -> f64 {
     dot3(a, a).sum().sqrt()
 }
 
+/// The Frobenius norm of `a - b` (an outer iteration's residual `|X~ - X|_2`), without
+/// forming the difference.
+pub fn distance(a: &[Vec3], b: &[Vec3]) -> f64 {
+    deterministic_sum(a.len(), |j| (a[j] - b[j]).norm_squared()).sqrt()
+}
+
 /// `y += alpha (column-wise) * x`.
 pub fn axpy(alpha: &Vec3, x: &[Vec3], y: &mut [Vec3]) {
     y.par_iter_mut()

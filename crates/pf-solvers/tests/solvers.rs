@@ -609,6 +609,14 @@ fn a_value_outside_the_declared_range_is_a_bad_value() {
     assert!(registry.build("damped-jacobi:omega=1").is_ok());
 }
 
+/// The bits of every fluid position, by particle id.
+fn position_bits(sim: &Stepper) -> Vec<u64> {
+    let x = sim.fluid().positions_by_id();
+    x.iter()
+        .flat_map(|p| p.iter().map(|c| c.to_bits()))
+        .collect()
+}
+
 /// `chebyshev:rho=adaptive` runs a step it does not accelerate (no rho in its record)
 /// exactly as `jacobi-1` does: from the same state, the same bits.
 #[test]
@@ -629,13 +637,11 @@ fn adaptive_chebyshev_leaves_an_easy_step_as_jacobi_1_computes_it() {
         }
         unaccelerated += 1;
         assert_eq!(a.outer_iterations, b.outer_iterations, "step {}", a.step);
-        let bits = |s: &Stepper| -> Vec<u64> {
-            let x = s.fluid().positions_by_id();
-            x.iter()
-                .flat_map(|p| p.iter().map(|c| c.to_bits()))
-                .collect()
-        };
-        assert!(bits(&plain) == bits(&adaptive), "step {}", a.step);
+        assert!(
+            position_bits(&plain) == position_bits(&adaptive),
+            "step {}",
+            a.step
+        );
     }
     assert!(unaccelerated > 0, "the first step of a dam at rest is easy");
 }
@@ -656,12 +662,7 @@ fn anderson_and_adaptive_chebyshev_are_thread_count_independent() {
                 let iterations: Vec<usize> = (0..8)
                     .map(|_| sim.step(&mut solver).unwrap().outer_iterations)
                     .collect();
-                let x = sim.fluid().positions_by_id();
-                let bits: Vec<u64> = x
-                    .iter()
-                    .flat_map(|p| p.iter().map(|c| c.to_bits()))
-                    .collect();
-                (iterations, bits)
+                (iterations, position_bits(&sim))
             })
         };
         let (one, two) = (run(1), run(2));
