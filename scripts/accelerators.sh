@@ -9,14 +9,21 @@
 #   centered the 30k dam break in the centered formulation, ldlt and cg under each accelerator
 #   params   sweeps of Anderson's m and the adaptive gate on the 88k dam break
 # (default: all, in that order). BEST="r30 r88 r128 r298" passes the best fixed rho per scene
-# to `table` and `whole` (default: read from the sweeps' sweep.json).
+# to `table` and `whole` (default: read from the sweeps' sweep.json). STOP_ON=residual runs
+# `table`, `whole` and `centered` under the residual stop measure (docs/design.md §5.1) into
+# results/accelerators/residual/ (default: the paper's increment).
 # On a 2-core machine: sweeps ~35 min, table ~60 min, whole several hours, centered ~30 min,
 # params ~20 min.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
-bin=./target/release/pfbench
+# BIN=path runs a binary built before (a copy outside target/, so that later builds do not
+# change it mid-run); default: build this checkout's.
+bin=${BIN:-./target/release/pfbench}
+[ -n "${BIN:-}" ] || cargo build --release -p pf-bench
 out=results/accelerators
+stop_on=${STOP_ON:-increment}
+runs=$out
+[ "$stop_on" = increment ] || runs=$out/$stop_on
 scenes=(dam_break_30k dam_break_88k double_dam_break_128k obstacle_298k)
 stages=${STAGE:-"sweeps table whole centered params"}
 best_of() { python3 -c "import json,sys; print(round(json.load(open(sys.argv[1]))['best']['value'], 4))" "$out/rho_$1/sweep.json"; }
@@ -36,7 +43,7 @@ for stage in $stages; do
       s=${scenes[$i]}
       $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
         --tau 1e-3,3e-3,1e-2 --steps 80 --time-step fixed:0.002 --repeat "$([ "$i" -lt 2 ] && echo 3 || echo 1)" \
-        --threads 2 --out "$out/table/$s" --resume --quiet
+        --threads 2 --stop-on "$stop_on" --out "$runs/table/$s" --resume --quiet
     done ;;
   whole)
     best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
@@ -44,12 +51,12 @@ for stage in $stages; do
       s=${scenes[$i]}
       $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
         --tau 1e-3 --duration 2 --time-step fixed:0.002 --repeat 1 --threads 2 \
-        --out "$out/whole/$s" --resume --quiet
+        --stop-on "$stop_on" --out "$runs/whole/$s" --resume --quiet
     done ;;
   centered)
     $bin compare bench-scenes/dam_break_30k.json --formulation centered \
       --solvers "ldlt,ldlt+chebyshev,ldlt+chebyshev:rho=adaptive,ldlt+anderson,jacobi-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson" \
-      --tau 1e-3 --steps 80 --repeat 1 --threads 2 --out "$out/centered" --resume --quiet ;;
+      --tau 1e-3 --steps 80 --repeat 1 --threads 2 --stop-on "$stop_on" --out "$runs/centered" --resume --quiet ;;
   params)
     $bin sweep-rho bench-scenes/dam_break_88k.json --solver jacobi-1+anderson --param m \
       --values 1:10:1 --steps 80 --threads 2 --out "$out/anderson_m" --force --quiet

@@ -151,7 +151,7 @@ pub trait GlobalSolver: Send {
 /// An outer accelerator (e.g. Chebyshev): turns the global step's result into the next iterate.
 pub trait Accelerator: Send {
     /// Called at the start of every time step with the stop rule's tolerance `tau d` (m),
-    /// the bound on the largest increment `max_j |X_j(k+1) - X_j(k)|`.
+    /// the bound on its measure (docs/design.md §5.1).
     fn begin_step(&mut self, tolerance: f64);
 
     /// On entry `next` holds the global solve's `X~(k+1)`; on return the accelerated `X(k+1)`.

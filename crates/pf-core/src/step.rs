@@ -34,10 +34,24 @@ pub const GROWTH_LIMIT: usize = 5;
 /// The common stop rule of the outer iterations (docs/design.md §5.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StopRule {
-    /// Stop when the largest displacement of an outer iteration is below `tau * d`.
+    /// Stop when the measured change of an outer iteration is below `tau * d`.
     pub tau: f64,
     /// `K_max`, the cap on outer iterations per step.
     pub max_iterations: usize,
+    /// Which change the rule measures.
+    pub measure: StopMeasure,
+}
+
+/// The quantity the stop rule bounds (docs/design.md §5.1, eq. 5.1a and 5.1b).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StopMeasure {
+    /// The paper's: `max_j |X_j(k+1) - X_j(k)|`, the increment of the (accelerated) iterates.
+    #[default]
+    Increment,
+    /// The fixed-point residual `max_j |G(X(k))_j - X_j(k)|` of the plain local/global map;
+    /// the step then ends on `G(X(k))`, unaccelerated. The same as `Increment` without an
+    /// accelerator; with one, it bounds the same quantity for every accelerator.
+    Residual,
 }
 
 impl StopRule {
@@ -47,6 +61,7 @@ impl StopRule {
         Self {
             tau: 0.0,
             max_iterations: passes,
+            measure: StopMeasure::Increment,
         }
     }
 }
@@ -254,7 +269,7 @@ struct OuterOutcome {
     restarts: usize,
     safeguards: usize,
     failed_iteration: Option<usize>,
-    /// The last iteration's `max_j |X_j(k+1) - X_j(k)| / d`.
+    /// The last iteration's stop-rule quantity (eq. 5.1a or 5.1b) over `d`.
     residual: f64,
     status: StepStatus,
 }
@@ -723,17 +738,15 @@ impl OuterIteration<'_> {
                 .global
                 .time(|| self.global_step(solver.backend_mut()))?;
             out.inner += stats.iterations;
-            let (displacement, finite) = timers.other.time(|| {
-                let (displacement, finite, restarted) =
-                    self.accelerate(solver.accelerator_mut(), out.outer);
-                out.restarts += usize::from(restarted);
-                (displacement, finite)
-            });
+            let advance = timers
+                .other
+                .time(|| self.accelerate(solver.accelerator_mut(), out.outer, tolerance));
+            out.restarts += usize::from(advance.restarted);
             out.outer += 1;
             observe(out.outer, &self.work.current);
-            out.residual = displacement / spacing;
-            if out.stops(displacement, finite, tolerance)
-                || out.safeguard(&mut guard, solver.accelerator_mut(), displacement)
+            out.residual = advance.change / spacing;
+            if out.stops(advance.change, advance.finite, tolerance)
+                || out.safeguard(&mut guard, solver.accelerator_mut(), advance.increment)
             {
                 break;
             }
@@ -760,29 +773,53 @@ impl OuterIteration<'_> {
         backend.solve(self.system, &w.rhs, &mut w.next)
     }
 
-    /// The acceleration (if any) of `D~(k+1)` into `D(k+1)`, then the shift of the iterates;
-    /// returns `max_j |D_j(k+1) - D_j(k)|`, whether it is finite, and whether the
-    /// accelerator restarted.
+    /// The acceleration (if any) of `D~(k+1)` into `D(k+1)`, then the shift of the iterates.
+    /// Under [`StopMeasure::Residual`] an iterate whose plain residual `|D~(k+1) - D(k)|` is
+    /// already below `tolerance` is left unaccelerated: the step ends on `G(X(k))`.
     fn accelerate(
         &mut self,
         accelerator: Option<&mut dyn Accelerator>,
         k: usize,
-    ) -> (f64, bool, bool) {
+        tolerance: f64,
+    ) -> Advance {
         let w = &mut *self.work;
-        let restarted =
-            accelerator.is_some_and(|acc| acc.accelerate(k, &mut w.next, &w.current, &w.previous));
+        let n = w.current.len();
+        let residual = self.scheme.stop.measure == StopMeasure::Residual;
+        let plain = (residual && accelerator.is_some())
+            .then(|| max_and_finite(n, |j| (w.next[j] - w.current[j]).norm()));
+        let settled = plain.is_some_and(|(r, finite)| finite && r < tolerance);
+        let restarted = !settled
+            && accelerator
+                .is_some_and(|acc| acc.accelerate(k, &mut w.next, &w.current, &w.previous));
         let (current, next) = (&w.current, &w.next);
-        let (displacement, finite) =
-            max_and_finite(current.len(), |j| (next[j] - current[j]).norm());
+        let (increment, finite) = max_and_finite(n, |j| (next[j] - current[j]).norm());
         std::mem::swap(&mut w.previous, &mut w.current);
         std::mem::swap(&mut w.current, &mut w.next);
-        (displacement, finite, restarted)
+        let (change, plain_finite) = plain.unwrap_or((increment, finite));
+        Advance {
+            change,
+            increment,
+            finite: finite && plain_finite,
+            restarted,
+        }
     }
+}
+
+/// What one outer iteration's acceleration and shift found.
+struct Advance {
+    /// The stop rule's quantity (eq. 5.1a or 5.1b).
+    change: f64,
+    /// `max_j |D_j(k+1) - D_j(k)|`, the increment the divergence safeguard watches.
+    increment: f64,
+    /// Whether the iterate (and the plain residual, if measured) is finite.
+    finite: bool,
+    /// Whether the accelerator restarted.
+    restarted: bool,
 }
 
 impl OuterOutcome {
     /// The stop test after iteration `outer`: a non-finite iterate, or the common rule
-    /// `max_j |X_j(k+1) - X_j(k)| < tau d` met.
+    /// (the measured change below `tau d`) met.
     fn stops(&mut self, displacement: f64, finite: bool, tolerance: f64) -> bool {
         if !finite {
             self.status = StepStatus::NonFinite;

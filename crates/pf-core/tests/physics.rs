@@ -3,7 +3,7 @@
 
 use pf_core::{
     Aabb, DiagonalSolve, Fluid, Formulation, LocalProjection, Relaxation, Scheme, SetupError,
-    Solver, StepStatus, Stepper, StopRule, TimeStepControl, Vec3, Walls,
+    Solver, StepStatus, Stepper, StopMeasure, StopRule, TimeStepControl, Vec3, Walls,
 };
 
 fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
@@ -30,6 +30,7 @@ fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
 const STOP: StopRule = StopRule {
     tau: 1e-3,
     max_iterations: 100,
+    measure: StopMeasure::Increment,
 };
 
 fn diagonal() -> Solver {
@@ -128,6 +129,7 @@ fn block_without_gravity_or_boundary_keeps_its_momentum() {
     let tight = StopRule {
         tau: 1e-12,
         max_iterations: 20_000,
+        measure: StopMeasure::Increment,
     };
     let s = scheme(0.0, Relaxation::None, tight);
     let mass = s.particle_mass();

@@ -293,12 +293,33 @@ fn max_outer_iterations() -> usize {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StopSpec {
-    /// Stop when `max_j |X_j(k+1) - X_j(k)| < tau * d`.
+    /// Stop when the measured change is below `tau * d`.
     #[serde(default = "tau")]
     pub tau: f64,
     /// `K_max`.
     #[serde(default = "max_outer_iterations")]
     pub max_iterations: usize,
+    /// What the rule measures: `increment` (the paper's) or `residual`.
+    #[serde(default, skip_serializing_if = "StopMeasureSpec::is_increment")]
+    pub measure: StopMeasureSpec,
+}
+
+/// The quantity the outer stop rule bounds (docs/design.md §5.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopMeasureSpec {
+    /// `max_j |X_j(k+1) - X_j(k)|` of the accelerated iterates (eq. 5.1a, the paper's).
+    #[default]
+    Increment,
+    /// `max_j |G(X(k))_j - X_j(k)|` of the plain map (eq. 5.1b); the step ends on `G(X(k))`.
+    Residual,
+}
+
+impl StopMeasureSpec {
+    /// Whether this is the default, the paper's increment.
+    pub fn is_increment(&self) -> bool {
+        *self == Self::Increment
+    }
 }
 
 impl Default for StopSpec {
@@ -306,6 +327,7 @@ impl Default for StopSpec {
         Self {
             tau: defaults::TAU,
             max_iterations: defaults::MAX_OUTER_ITERATIONS,
+            measure: StopMeasureSpec::Increment,
         }
     }
 }

@@ -7,12 +7,14 @@ use std::sync::Arc;
 
 use pf_core::step::Scheme;
 use pf_core::{
-    Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, Stepper, StopRule,
-    TimeStepControl, Vec3, Walls,
+    Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, Stepper,
+    StopMeasure, StopRule, TimeStepControl, Vec3, Walls,
 };
 
 use crate::error::SceneError;
-use crate::format::{FormulationSpec, ObstacleSpec, RelaxationSpec, Scene, WallsSpec};
+use crate::format::{
+    FormulationSpec, ObstacleSpec, RelaxationSpec, Scene, StopMeasureSpec, WallsSpec,
+};
 use crate::generate::{fill_block, sample_box_walls};
 use crate::mesh::TriangleMesh;
 use crate::procedural;
@@ -182,6 +184,10 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
         stop: StopRule {
             tau: scene.stop.tau,
             max_iterations: scene.stop.max_iterations,
+            measure: match scene.stop.measure {
+                StopMeasureSpec::Increment => StopMeasure::Increment,
+                StopMeasureSpec::Residual => StopMeasure::Residual,
+            },
         },
         time_step,
         viscosity: scene.viscosity,

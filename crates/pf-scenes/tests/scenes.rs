@@ -163,6 +163,28 @@ fn bad_values_name_their_field() {
 }
 
 #[test]
+fn the_stop_measure_defaults_to_the_papers_increment_and_names_a_bad_value() {
+    use pf_scenes::format::StopMeasureSpec;
+    assert_eq!(
+        parse(VALID, "test.json").unwrap().stop.measure,
+        StopMeasureSpec::Increment
+    );
+    let with = |m: &str| {
+        VALID.replace(
+            "\"name\": \"t\",",
+            &format!("\"name\": \"t\", \"stop\": {{\"measure\": \"{m}\"}},"),
+        )
+    };
+    let residual = parse(&with("residual"), "test.json").unwrap();
+    assert_eq!(residual.stop.measure, StopMeasureSpec::Residual);
+    let msg = error_of(&with("energy")).to_string();
+    assert!(
+        msg.contains("energy") && msg.contains("test.json:2:"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn missing_file_is_a_clear_error() {
     let e = load(Path::new("/nonexistent/scene.json")).unwrap_err();
     assert!(

@@ -690,3 +690,57 @@ fn adaptive_chebyshev_survives_a_settled_ratio_above_its_largest_rho() {
     }
     assert!(largest <= pf_solvers::adaptive_rho::RHO_MAX, "{largest}");
 }
+
+/// An accelerator that leaves every iterate as the backend gave it and counts its calls.
+struct Watcher(std::sync::Arc<std::sync::atomic::AtomicUsize>);
+
+impl Accelerator for Watcher {
+    fn begin_step(&mut self, _tolerance: f64) {}
+    fn accelerate(&mut self, _k: usize, _: &mut [Vec3], _: &[Vec3], _: &[Vec3]) -> bool {
+        self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        false
+    }
+    fn fall_back(&mut self) {}
+    fn rho(&self) -> Option<f64> {
+        None
+    }
+}
+
+/// Under either stop measure a do-nothing accelerator changes no bit of a run; under
+/// `residual` it is not called in the iteration that meets the rule (the step ends on the
+/// plain `G(X(k))`), under `increment` it is called in every iteration.
+#[test]
+fn the_residual_rule_ends_a_converged_step_on_the_plain_iterate() {
+    use pf_scenes::format::StopMeasureSpec;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    for measure in [StopMeasureSpec::Increment, StopMeasureSpec::Residual] {
+        let mut sc = scene("dam_break_small.json", "selection");
+        sc.stop.measure = measure;
+        let mut plain = World::build(&sc).unwrap().into_stepper().unwrap();
+        let mut watched = World::build(&sc).unwrap().into_stepper().unwrap();
+        let calls = std::sync::Arc::new(AtomicUsize::new(0));
+        let mut reference = pf_core::Solver::plain("diagonal", Box::new(pf_core::DiagonalSolve));
+        let mut solver = pf_core::Solver::new(
+            "diagonal+watcher",
+            Box::new(pf_core::DiagonalSolve),
+            Some(Box::new(Watcher(calls.clone()))),
+        );
+        let mut converged = 0;
+        for _ in 0..10 {
+            let a = plain.step(&mut reference).unwrap();
+            calls.store(0, Ordering::Relaxed);
+            let b = watched.step(&mut solver).unwrap();
+            assert_eq!(a.outer_iterations, b.outer_iterations, "{measure:?}");
+            assert!(
+                position_bits(&plain) == position_bits(&watched),
+                "{measure:?}"
+            );
+            let skipped = b.outer_iterations - calls.load(Ordering::Relaxed);
+            let is_converged = b.status == pf_core::metrics::StepStatus::Converged;
+            converged += usize::from(is_converged);
+            let expected = usize::from(is_converged && measure == StopMeasureSpec::Residual);
+            assert_eq!(skipped, expected, "{measure:?} step {}", b.step);
+        }
+        assert!(converged > 0, "{measure:?}: no step converged");
+    }
+}

@@ -84,6 +84,7 @@ fn stop_rule(stop: Stop, scene: StopRule) -> StopRule {
         } => StopRule {
             tau,
             max_iterations,
+            ..scene
         },
         Stop::Passes(n) => StopRule::fixed_passes(n),
     }
@@ -202,6 +203,7 @@ fn finish_task(
             let stop = StopRule {
                 tau: *tau,
                 max_iterations: *max_iterations,
+                ..stepper.scheme().stop
             };
             fixed_point(stepper, solver, stop, env)
         }
@@ -251,10 +253,7 @@ fn probe(
 ) -> Result<TaskOutput> {
     let mut previous: Vec<Vec3> = Vec::new();
     let mut norms = Vec::with_capacity(iterations);
-    let stop = StopRule {
-        tau: 0.0,
-        max_iterations: iterations,
-    };
+    let stop = StopRule::fixed_passes(iterations);
     observed_step(stepper, solver, stop, pool, |k, d, _| {
         if k > 1 {
             let sq: f64 = d
@@ -311,10 +310,7 @@ fn iterates(
     }
     let d = stepper.scheme().spacing();
     let mut points = Vec::with_capacity(iterations);
-    let stop = StopRule {
-        tau: 0.0,
-        max_iterations: iterations,
-    };
+    let stop = StopRule::fixed_passes(iterations);
     let result = observed_step(stepper, solver, stop, pool, |k, x, t| {
         let error = x
             .iter()

@@ -9,13 +9,13 @@ use std::sync::Arc;
 use anyhow::{Result, bail};
 use pf_core::Vec3;
 use pf_scenes::Scene;
-use pf_scenes::format::{FormulationSpec, RelaxationSpec, TimeStepSpec};
+use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
 use pf_solvers::Registry;
 
 use super::defaults::{PAPER_SOLVERS, reference_solver};
 use super::options::{
     OutputArgs, Repeats, Taus, at_least_one, parse_formulation, parse_relaxation, parse_repeats,
-    parse_seconds, parse_taus, parse_time_step, split_specs,
+    parse_seconds, parse_stop_measure, parse_taus, parse_time_step, split_specs,
 };
 use super::phases::phases;
 use super::setup::Setup;
@@ -61,6 +61,10 @@ pub struct CompareArgs {
     /// Override every scene's local-projection relaxation (`none` or `neighbor_count`).
     #[arg(long, value_parser = parse_relaxation)]
     pub relaxation: Option<RelaxationSpec>,
+    /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain
+    /// map's fixed-point residual; the same bound for every accelerator).
+    #[arg(long, value_parser = parse_stop_measure)]
+    pub stop_on: Option<StopMeasureSpec>,
     /// Width of the windows of simulated time the phase table cuts each run into (s).
     #[arg(long, default_value_t = 0.25, value_parser = parse_seconds)]
     pub phase_window: f64,
@@ -158,6 +162,7 @@ fn overrides(args: &CompareArgs) -> SceneOverrides {
         formulation: args.formulation,
         time_step: args.time_step,
         relaxation: args.relaxation,
+        stop_measure: args.stop_on,
     }
 }
 

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use pf_scenes::format::{FormulationSpec, RelaxationSpec, TimeStepSpec};
+use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
 
 /// The options every command that writes a result directory shares.
 #[derive(Clone, Debug, Default, clap::Args)]
@@ -77,6 +77,17 @@ pub fn parse_relaxation(text: &str) -> Result<RelaxationSpec, String> {
         "neighbor_count" => Ok(RelaxationSpec::NeighborCount),
         _ => Err(format!(
             "'{text}' is not a relaxation; use none or neighbor_count"
+        )),
+    }
+}
+
+/// Parses a stop-rule measure as the scene format spells it (`stop.measure`).
+pub fn parse_stop_measure(text: &str) -> Result<StopMeasureSpec, String> {
+    match text {
+        "increment" => Ok(StopMeasureSpec::Increment),
+        "residual" => Ok(StopMeasureSpec::Residual),
+        _ => Err(format!(
+            "'{text}' is not a stop measure; use increment or residual"
         )),
     }
 }

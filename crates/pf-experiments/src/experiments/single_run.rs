@@ -7,11 +7,11 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use pf_core::{StepRecord, Stepper};
-use pf_scenes::format::FormulationSpec;
+use pf_scenes::format::{FormulationSpec, StopMeasureSpec};
 use pf_solvers::Registry;
 
 use super::defaults::default_solver;
-use super::options::{OutputArgs, at_least_one, parse_formulation};
+use super::options::{OutputArgs, at_least_one, parse_formulation, parse_stop_measure};
 use crate::execute::case::{Env, Observer, execute};
 use crate::execute::scene;
 use crate::execute::solver::build_solver;
@@ -34,6 +34,10 @@ pub struct RunArgs {
     /// Override the scene's formulation (`selection` or `centered`).
     #[arg(long, value_parser = parse_formulation)]
     pub formulation: Option<FormulationSpec>,
+    /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain
+    /// map's fixed-point residual; the same bound for every accelerator).
+    #[arg(long, value_parser = parse_stop_measure)]
+    pub stop_on: Option<StopMeasureSpec>,
     /// Number of time steps; default: the scene's `steps`.
     #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
@@ -122,6 +126,7 @@ pub fn run(args: &RunArgs, registry: &Arc<Registry>) -> Result<RunOutcome> {
     )
     .with_overrides(SceneOverrides {
         formulation: args.formulation,
+        stop_measure: args.stop_on,
         ..SceneOverrides::default()
     })
     .with_warmup(args.warmup)

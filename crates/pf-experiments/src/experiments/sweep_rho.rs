@@ -8,7 +8,9 @@ use std::sync::Arc;
 use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
-use super::options::{Grid, OutputArgs, at_least_one, parse_grid};
+use pf_scenes::format::StopMeasureSpec;
+
+use super::options::{Grid, OutputArgs, at_least_one, parse_grid, parse_stop_measure};
 use super::rho::{argmin, with_param, with_rho_text};
 use super::setup::Setup;
 use super::stats::spread_of;
@@ -18,7 +20,7 @@ use crate::render::publish;
 use crate::schema::SCHEMA_VERSION;
 use crate::schema::case::CaseSummary;
 use crate::schema::compare::Timing;
-use crate::schema::plan::{Case, Plan, SceneSource};
+use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource};
 use crate::schema::status::RunStatus;
 use crate::schema::sweep::{SweepBest, SweepPoint, SweepReport};
 
@@ -36,6 +38,10 @@ pub struct SweepArgs {
     /// The solver; the parameter is added to its spec.
     #[arg(long, default_value = "chebyshev")]
     pub solver: String,
+    /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain
+    /// map's fixed-point residual; the same bound for every accelerator).
+    #[arg(long, value_parser = parse_stop_measure)]
+    pub stop_on: Option<StopMeasureSpec>,
     /// Time steps per run (the mean is over these, after the warm-up).
     #[arg(long, default_value_t = 80, value_parser = at_least_one)]
     pub steps: usize,
@@ -91,13 +97,17 @@ pub struct RhoRuns<'a> {
     pub warmup: usize,
     /// Worker threads.
     pub threads: usize,
+    /// What every run changes in the scene.
+    pub overrides: SceneOverrides,
 }
 
 impl RhoRuns<'_> {
     /// The case running `spec`, labelled `label`.
     pub fn case(&self, id: String, label: String, spec: &str) -> Case {
         let scene = SceneSource::File(self.scene.into());
-        Case::simulate(id, label, scene, spec, self.steps, self.threads).with_warmup(self.warmup)
+        Case::simulate(id, label, scene, spec, self.steps, self.threads)
+            .with_warmup(self.warmup)
+            .with_overrides(self.overrides)
     }
 }
 
@@ -139,6 +149,10 @@ pub fn sweep_rho(args: &SweepArgs, registry: &Arc<Registry>) -> Result<SweepOutc
         steps: args.steps,
         warmup: args.warmup,
         threads: setup.threads,
+        overrides: SceneOverrides {
+            stop_measure: args.stop_on,
+            ..SceneOverrides::default()
+        },
     };
     let mut cases: Vec<Case> = Vec::new();
     for k in 0..args.repeat {

@@ -17,7 +17,7 @@ use crate::execute::scene;
 use crate::render::publish;
 use crate::schema::SCHEMA_VERSION;
 use crate::schema::case::TaskOutput;
-use crate::schema::plan::{Case, Plan, SceneSource, Task};
+use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
 use crate::schema::status::RunStatus;
 use crate::schema::sweep::TuneReport;
 
@@ -109,6 +109,7 @@ pub fn tune_rho(args: &TuneArgs, registry: &Arc<Registry>) -> Result<TuneOutcome
         steps: args.steps,
         warmup: args.warmup,
         threads: setup.threads,
+        overrides: SceneOverrides::default(),
     };
     let mut evaluations = Vec::new();
     let Search { best, .. } = golden_section(lo, hi, args.evaluations, |rho| {

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use pf_scenes::Scene;
-use pf_scenes::format::{FormulationSpec, RelaxationSpec, TimeStepSpec};
+use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
 use serde::{Deserialize, Serialize};
 
 use super::real;
@@ -87,6 +87,8 @@ pub struct SceneOverrides {
     pub time_step: Option<TimeStepSpec>,
     /// The local projection's relaxation.
     pub relaxation: Option<RelaxationSpec>,
+    /// What the outer stop rule measures.
+    pub stop_measure: Option<StopMeasureSpec>,
 }
 
 impl SceneOverrides {
@@ -100,6 +102,9 @@ impl SceneOverrides {
         }
         if let Some(r) = self.relaxation {
             scene.projection.relaxation = r;
+        }
+        if let Some(m) = self.stop_measure {
+            scene.stop.measure = m;
         }
     }
 }
