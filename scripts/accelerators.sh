@@ -11,7 +11,9 @@
 # (default: all, in that order). BEST="r30 r88 r128 r298" passes the best fixed rho per scene
 # to `table` and `whole` (default: read from the sweeps' sweep.json). STOP_ON=residual runs
 # `table`, `whole` and `centered` under the residual stop measure (docs/design.md §5.1) into
-# results/accelerators/residual/ (default: the paper's increment).
+# results/accelerators/residual/ (default: the paper's increment). TAUS=list sets the
+# table's stop tolerances (default 1e-3,3e-3,1e-2); WHOLE="0" runs the whole run of the 30k
+# scene alone ("1": the 88k).
 # On a 2-core machine: sweeps ~35 min, table ~60 min, whole several hours, centered ~30 min,
 # params ~20 min.
 set -euo pipefail
@@ -42,12 +44,12 @@ for stage in $stages; do
     for i in "${!scenes[@]}"; do
       s=${scenes[$i]}
       $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
-        --tau 1e-3,3e-3,1e-2 --steps 80 --time-step fixed:0.002 --repeat "$([ "$i" -lt 2 ] && echo 3 || echo 1)" \
+        --tau "${TAUS:-1e-3,3e-3,1e-2}" --steps 80 --time-step fixed:0.002 --repeat "$([ "$i" -lt 2 ] && echo 3 || echo 1)" \
         --threads 2 --stop-on "$stop_on" --out "$runs/table/$s" --resume --quiet
     done ;;
   whole)
     best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
-    for i in 0 1; do
+    for i in ${WHOLE:-0 1}; do
       s=${scenes[$i]}
       $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
         --tau 1e-3 --duration 2 --time-step fixed:0.002 --repeat 1 --threads 2 \
