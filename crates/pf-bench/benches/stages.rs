@@ -46,7 +46,7 @@ fn neighbour_search(c: &mut Criterion) {
     c.bench_function("neighbour_search/dam_break_30k", |b| {
         b.iter(|| {
             search.sort_fluid(&fluid);
-            search.search(&fluid, &boundary, &mut out)
+            search.search(&fluid, &boundary, &mut out).unwrap()
         })
     });
 }

@@ -950,3 +950,25 @@ fn compare_runs_a_duration_under_an_overridden_time_step_and_cuts_it_into_phases
         .unwrap();
     assert!((0.01..0.01 + 0.0051).contains(&t), "{t}");
 }
+
+/// Without `--out`, `perf` writes a new directory under results/runs/ of the working
+/// directory, never the committed results/perf.
+#[test]
+fn perf_without_out_writes_a_new_run_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_pfbench"))
+        .current_dir(dir.path())
+        .args(["perf", "--scenes", &scene("hydrostatic_column.json")])
+        .args(["--threads", "1", "--steps", "3", "--passes", "1"])
+        .args(["--extra-passes", "0", "--repeat", "1", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.path().join("results/perf").exists());
+    let runs: Vec<_> = std::fs::read_dir(dir.path().join("results/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    assert!(runs[0].join("perf.json").is_file(), "{runs:?}");
+}

@@ -65,8 +65,12 @@ pub struct StepRecord {
     pub max_speed: f64,
     /// Fluid particles outside the container or inside an obstacle at the end of the step.
     pub escaped: usize,
-    /// Fluid particles the container's walls put back in this step ([`crate::Walls`]).
+    /// Fluid particles the container's walls or an obstacle put back in this step
+    /// ([`crate::Walls`]).
     pub wall_contacts: usize,
+    /// Particles whose correction the bound `max_correction` held in the step's last outer
+    /// iteration (0 without the bound).
+    pub bounded_corrections: usize,
 }
 
 impl StepRecord {

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use crate::grid::{CellIndex, GridGeometry};
 use crate::morton::cell_ranks;
 use crate::particles::permute;
-use crate::setup::SetupError;
+use crate::setup::{SetupError, TooManyPairs};
 use crate::{Aabb, Vec3};
 
 /// The most cells a neighbour grid may have (about 20 bytes each while it is built): a
@@ -194,6 +194,7 @@ impl Runs {
 /// memory read in increasing order, and every list comes out sorted without a sort.
 #[derive(Clone, Debug)]
 pub struct NeighbourSearch {
+    domain: Aabb,
     geometry: GridGeometry,
     radius: f64,
     ranks: Vec<u32>,
@@ -225,6 +226,7 @@ impl NeighbourSearch {
         let geometry = GridGeometry::new(domain, radius);
         let ranks = cell_ranks(&geometry);
         let mut search = Self {
+            domain: *domain,
             geometry,
             radius,
             ranks,
@@ -236,6 +238,11 @@ impl NeighbourSearch {
         };
         search.sort_boundary(&[]);
         Ok(search)
+    }
+
+    /// The box the grid covers (points outside are clamped into its border cells).
+    pub fn domain(&self) -> &Aabb {
+        &self.domain
     }
 
     /// Sorts the fluid by cell: returns `order`, where slot `k` of the sorted fluid takes the
@@ -277,7 +284,12 @@ impl NeighbourSearch {
     /// Finds all fluid and boundary neighbours of every fluid particle, the fluid at `fluid`
     /// (sorted by the last [`NeighbourSearch::sort_fluid`]) and the boundary at `boundary`
     /// (sorted by [`NeighbourSearch::sort_boundary`]).
-    pub fn search(&mut self, fluid: &[Vec3], boundary: &[Vec3], out: &mut Neighbours) {
+    pub fn search(
+        &mut self,
+        fluid: &[Vec3],
+        boundary: &[Vec3],
+        out: &mut Neighbours,
+    ) -> Result<(), TooManyPairs> {
         let n = fluid.len();
         self.chunks
             .resize_with(n.div_ceil(CHUNK), ChunkRows::default);
@@ -316,14 +328,18 @@ impl NeighbourSearch {
                 ));
             }
         });
-        concatenate(&chunks, |r| (&r.fluid_counts, &r.fluid), &mut out.fluid);
-        concatenate(
-            &chunks,
-            |r| (&r.boundary_counts, &r.boundary),
-            &mut out.boundary,
-        );
+        let joined = concatenate(&chunks, |r| (&r.fluid_counts, &r.fluid), &mut out.fluid)
+            .and_then(|()| {
+                concatenate(
+                    &chunks,
+                    |r| (&r.boundary_counts, &r.boundary),
+                    &mut out.boundary,
+                )
+            });
         self.chunks = chunks;
+        joined?;
         out.compute_mirror(&mut self.cursor);
+        Ok(())
     }
 }
 
@@ -354,12 +370,23 @@ fn push_within(
 }
 
 /// Joins the rows of the chunks (counts and indices, picked by `rows`) into `out`, copying
-/// the indices in parallel.
+/// the indices in parallel; refuses more pairs than u32 offsets index.
 fn concatenate(
     chunks: &[ChunkRows],
     rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>) + Sync,
     out: &mut Csr,
-) {
+) -> Result<(), TooManyPairs> {
+    let pairs: u64 = chunks
+        .iter()
+        .flat_map(|c| rows(c).0.iter())
+        .map(|&n| u64::from(n))
+        .sum();
+    if pairs > u64::from(u32::MAX) {
+        return Err(TooManyPairs {
+            pairs,
+            limit: u64::from(u32::MAX),
+        });
+    }
     out.offsets.clear();
     out.offsets.push(0);
     for chunk in chunks {
@@ -380,6 +407,7 @@ fn concatenate(
     parts
         .into_par_iter()
         .for_each(|(part, src)| part.copy_from_slice(src));
+    Ok(())
 }
 
 /// Sorts `fluid` and `boundary` into a search over `domain` with radius `radius` and finds
@@ -397,7 +425,7 @@ pub fn sorted_neighbours(
     let order = search.sort_fluid(fluid).to_vec();
     permute(fluid, &order, &mut scratch);
     let mut nb = Neighbours::default();
-    search.search(fluid, boundary, &mut nb);
+    search.search(fluid, boundary, &mut nb)?;
     Ok((search, nb, order))
 }
 
@@ -443,7 +471,7 @@ mod tests {
         // A second search of the same points reuses the buffers and gives the same lists.
         let again = nb.clone();
         search.sort_fluid(fluid);
-        search.search(fluid, boundary, &mut nb);
+        search.search(fluid, boundary, &mut nb).unwrap();
         assert_eq!(
             (nb.fluid.clone(), nb.boundary.clone()),
             (again.fluid, again.boundary)
@@ -503,5 +531,23 @@ mod tests {
         check(&[Vec3::repeat(0.5)], &[Vec3::repeat(0.55)], 0.1);
         check(&[], &[Vec3::repeat(0.55)], 0.1);
         check(&[], &[], 0.1);
+    }
+
+    #[test]
+    fn more_pairs_than_u32_offsets_index_are_refused() {
+        let rows = |counts: Vec<u32>| ChunkRows {
+            fluid_counts: counts,
+            ..ChunkRows::default()
+        };
+        let chunks = [rows(vec![u32::MAX - 1]), rows(vec![1, 1])];
+        let mut out = Csr::default();
+        let refused = concatenate(&chunks, |r| (&r.fluid_counts, &r.fluid), &mut out);
+        assert_eq!(
+            refused,
+            Err(TooManyPairs {
+                pairs: u64::from(u32::MAX) + 1,
+                limit: u64::from(u32::MAX)
+            })
+        );
     }
 }

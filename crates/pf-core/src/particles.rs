@@ -24,9 +24,18 @@ impl Aabb {
     /// The smallest box holding every point, or `None` for no points.
     pub fn around(points: &[Vec3]) -> Option<Self> {
         let first = *points.first()?;
-        Some(points.iter().fold(Self::new(first, first), |b, p| {
-            Self::new(b.min.inf(p), b.max.sup(p))
-        }))
+        let point = Self::new(first, first);
+        Some(
+            points
+                .par_iter()
+                .fold(|| point, |b, p| Self::new(b.min.inf(p), b.max.sup(p)))
+                .reduce(|| point, |a, b| a.union(&b)),
+        )
+    }
+
+    /// Whether `other` lies inside or on this box.
+    pub fn holds(&self, other: &Self) -> bool {
+        self.contains(&other.min) && self.contains(&other.max)
     }
 
     /// The smallest box holding both boxes.
@@ -170,8 +179,11 @@ impl Boundary {
 }
 
 /// A solid region the fluid must stay out of (an obstacle); fluid particles inside one count
-/// as escaped.
+/// as escaped, and colliding walls put them back on its surface (docs/design.md §2.9).
 pub trait Region: Send + Sync + std::fmt::Debug {
     /// Whether `p` lies inside the region.
     fn contains(&self, p: &Vec3) -> bool;
+
+    /// The point of the region's surface closest to `p`.
+    fn closest_surface_point(&self, p: &Vec3) -> Vec3;
 }

@@ -33,6 +33,19 @@ pub enum SetupError {
         /// The particle's index in the given order.
         index: usize,
     },
+    /// More particles in a set than its u32 indices count.
+    #[error("{count} {set} particles, more than the {limit} the neighbour lists index")]
+    TooManyParticles {
+        /// `fluid` or `boundary`.
+        set: &'static str,
+        /// The particles given.
+        count: usize,
+        /// The most a set may hold.
+        limit: usize,
+    },
+    /// The neighbour lists of the set-up would hold more pairs than they index.
+    #[error(transparent)]
+    Pairs(#[from] TooManyPairs),
     /// A neighbour search radius that is not a positive finite number.
     #[error("neighbour search radius {radius}: must be a positive finite number")]
     Radius {
@@ -56,4 +69,17 @@ pub enum SetupError {
         /// The most cells a grid may have.
         limit: usize,
     },
+}
+
+/// The neighbour lists hold more pairs than their u32 offsets can index: the fluid is
+/// packed far beyond rest density (a collapse), not a state to simulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "{pairs} neighbour pairs, more than the {limit} the lists can index: the fluid has collapsed"
+)]
+pub struct TooManyPairs {
+    /// The pairs found.
+    pub pairs: u64,
+    /// The most the lists hold.
+    pub limit: u64,
 }

@@ -62,6 +62,25 @@ pub enum SolveError {
         /// The budget (MiB).
         budget_mib: f64,
     },
+    /// An iterative backend met a direction of non-positive (or non-finite) curvature
+    /// `p . A p` while the column's residual was not zero: A is not SPD or the iterate is
+    /// not finite.
+    #[error(
+        "{backend}: breakdown in inner iteration {iteration}: column {column} has curvature \
+         p.Ap = {curvature:e} and preconditioned residual r.z = {residual:e}"
+    )]
+    Breakdown {
+        /// The backend's name.
+        backend: &'static str,
+        /// The inner iteration (from 0).
+        iteration: usize,
+        /// The column (0, 1, 2 for x, y, z).
+        column: usize,
+        /// `p . A p` of that column.
+        curvature: f64,
+        /// `r . z` of that column.
+        residual: f64,
+    },
     /// `solve` was called before a successful `prepare` of the step.
     #[error("{backend}: solve called before the step's preparation")]
     NotPrepared {

@@ -18,7 +18,7 @@ use crate::metrics::{StageTimer, StepRecord, StepStatus};
 use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::parallel::{deterministic_sum, max_and_finite};
 use crate::particles::permute;
-use crate::setup::SetupError;
+use crate::setup::{SetupError, TooManyPairs};
 use crate::solver::{
     Accelerator, GlobalSolver, InnerStats, PrepareContext, PrepareStats, SolveError, Solver,
 };
@@ -30,6 +30,10 @@ use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
 /// as a blow-up once the displacement also exceeds the step's first one: the first time in a
 /// step the accelerator falls back to omega = 1, the second time the step ends as diverged.
 pub const GROWTH_LIMIT: usize = 5;
+
+/// The room a grown neighbour grid leaves on every side, as a share of the size of what it
+/// must hold (docs/design.md §2.6).
+pub const GRID_HEADROOM: f64 = 0.25;
 
 /// The common stop rule of the outer iterations (docs/design.md §5.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,6 +111,9 @@ pub struct Scheme {
     pub container: Option<Aabb>,
     /// What the container's walls do to fluid that crosses them.
     pub walls: Walls,
+    /// The bound on a particle's correction per step, `|D_j - (s_j - x_j)| <= b d`, as `b`
+    /// (docs/design.md eq. 2.17a); none: unbounded (the paper's method).
+    pub max_correction: Option<f64>,
 }
 
 impl Scheme {
@@ -149,6 +156,9 @@ impl Scheme {
                     return Err(out_of_range("time_step.min", min, "at most time_step.max"));
                 }
             }
+        }
+        if let Some(b) = self.max_correction {
+            positive("max_correction", b)?;
         }
         if !(self.viscosity.is_finite() && (0.0..=1.0).contains(&self.viscosity)) {
             return Err(out_of_range("viscosity", self.viscosity, "in [0, 1]"));
@@ -220,6 +230,9 @@ pub enum StepError {
     /// The global solver failed.
     #[error("global solve failed: {0}")]
     Solve(#[from] SolveError),
+    /// The neighbour search found more pairs than its lists index.
+    #[error("neighbour search: {0}")]
+    Neighbours(#[from] TooManyPairs),
 }
 
 /// Work buffers of a step, kept between steps so that stepping does not allocate.
@@ -269,6 +282,8 @@ struct OuterOutcome {
     restarts: usize,
     safeguards: usize,
     failed_iteration: Option<usize>,
+    /// Particles the correction bound held in the last iteration.
+    bounded: usize,
     /// The last iteration's stop-rule quantity (eq. 5.1a or 5.1b) over `d`.
     residual: f64,
     status: StepStatus,
@@ -282,6 +297,7 @@ impl Default for OuterOutcome {
             restarts: 0,
             safeguards: 0,
             failed_iteration: None,
+            bounded: 0,
             residual: 0.0,
             status: StepStatus::MaxIterations,
         }
@@ -321,6 +337,8 @@ fn first_non_finite(points: &[Vec3]) -> Option<usize> {
 
 /// Checks that every fluid and boundary value is finite.
 fn validate_state(fluid: &Fluid, boundary_x: &[Vec3]) -> Result<(), SetupError> {
+    countable("fluid", fluid.x.len())?;
+    countable("boundary", boundary_x.len())?;
     let checks = [
         ("fluid", "position", &fluid.x[..]),
         ("fluid", "velocity", &fluid.v[..]),
@@ -334,6 +352,18 @@ fn validate_state(fluid: &Fluid, boundary_x: &[Vec3]) -> Result<(), SetupError> 
                 index,
             });
         }
+    }
+    Ok(())
+}
+
+/// Refuses a particle set larger than its u32 indices (neighbour lists, sort orders) count.
+fn countable(set: &'static str, count: usize) -> Result<(), SetupError> {
+    if count > u32::MAX as usize {
+        return Err(SetupError::TooManyParticles {
+            set,
+            count,
+            limit: u32::MAX as usize,
+        });
     }
     Ok(())
 }
@@ -395,6 +425,11 @@ impl Stepper {
     /// The parameters.
     pub fn scheme(&self) -> &Scheme {
         &self.scheme
+    }
+
+    /// The box the neighbour grid covers now (it grows with fluid that leaves it).
+    pub fn grid_domain(&self) -> &Aabb {
+        self.search.domain()
     }
 
     /// The fluid state (in memory order; use its `ids()` or `positions_by_id()` for stable
@@ -461,7 +496,7 @@ impl Stepper {
         let h = self.next_h();
         let mut timers = StageTimers::default();
         timers.other.time(|| self.prepare_targets(h));
-        timers.neighbour.time(|| self.find_neighbours());
+        timers.neighbour.time(|| self.find_neighbours())?;
         timers.other.time(|| self.start_iterates());
         let (prepared, outcome) = self.outer_loop(h, solver, &mut timers, observe);
         let outcome = outcome?;
@@ -564,6 +599,7 @@ impl Stepper {
             max_speed: end.max_speed,
             escaped: end.escaped,
             wall_contacts: end.wall_contacts,
+            bounded_corrections: outcome.bounded,
         }
     }
 
@@ -580,10 +616,38 @@ impl Stepper {
 
     /// The step's one neighbour search, at the inertial target (Algorithm 1, line 2): sorts
     /// the fluid into the grid, then finds every neighbourhood.
-    fn find_neighbours(&mut self) {
+    fn find_neighbours(&mut self) -> Result<(), TooManyPairs> {
+        self.fit_grid();
         self.sort_fluid();
         self.search
             .search(&self.work.positions, &self.boundary.x, &mut self.neighbours)
+    }
+
+    /// Grows the neighbour grid when a predicted position lies outside it (docs/design.md
+    /// §2.6: a scene without a container, or fluid the walls let pass), to the union with
+    /// the fluid's box plus `GRID_HEADROOM` of its size on every side, so that a spreading
+    /// fluid does not rebuild it every step; the boundary is sorted into the new grid. A
+    /// grid that would exceed [`crate::neighbours::MAX_GRID_CELLS`] is not built: the old
+    /// one stays, and the points outside it are clamped into its border cells (correct,
+    /// only slower).
+    fn fit_grid(&mut self) {
+        let Some(fluid) = Aabb::around(&self.work.positions) else {
+            return;
+        };
+        let domain = *self.search.domain();
+        if domain.holds(&fluid) {
+            return;
+        }
+        let united = domain.union(&fluid);
+        let room = (united.max - united.min).max() * GRID_HEADROOM;
+        let Ok(mut search) = NeighbourSearch::new(&united.expanded(room), self.scheme.support())
+        else {
+            return;
+        };
+        let order = search.sort_boundary(&self.boundary.x).to_vec();
+        permute(&mut self.boundary.x, &order, &mut Vec::new());
+        permute(&mut self.boundary.psi, &order, &mut Vec::new());
+        self.search = search;
     }
 
     /// Sorts the fluid by the grid cell of its predicted position (the neighbour search's
@@ -622,9 +686,15 @@ impl Stepper {
                 *v = d / h;
                 *x += d;
             });
-        let wall_contacts = match (&self.scheme.container, self.scheme.walls) {
-            (Some(b), Walls::Collide) => walls::collide(b, &mut fluid.x, &mut fluid.v),
-            _ => 0,
+        let wall_contacts = match self.scheme.walls {
+            Walls::Collide => {
+                let clearance = walls::OBSTACLE_CLEARANCE * self.scheme.spacing();
+                let obstacles =
+                    walls::push_out(&self.obstacles, clearance, &mut fluid.x, &mut fluid.v);
+                let container = self.scheme.container.as_ref();
+                obstacles + container.map_or(0, |b| walls::collide(b, &mut fluid.x, &mut fluid.v))
+            }
+            Walls::Pass => 0,
         };
         let mass = self.scheme.particle_mass();
         densities(
@@ -742,6 +812,7 @@ impl OuterIteration<'_> {
                 .other
                 .time(|| self.accelerate(solver.accelerator_mut(), out.outer, tolerance));
             out.restarts += usize::from(advance.restarted);
+            out.bounded = advance.bounded;
             out.outer += 1;
             observe(out.outer, &self.work.current);
             out.residual = advance.change / spacing;
@@ -784,13 +855,22 @@ impl OuterIteration<'_> {
     ) -> Advance {
         let w = &mut *self.work;
         let n = w.current.len();
+        let bound = self
+            .scheme
+            .max_correction
+            .map(|b| b * self.scheme.spacing());
+        let mut bounded = bound.map_or(0, |b| bound_corrections(&w.target, &mut w.next, b));
         let residual = self.scheme.stop.measure == StopMeasure::Residual;
         let plain = (residual && accelerator.is_some())
             .then(|| max_and_finite(n, |j| (w.next[j] - w.current[j]).norm()));
         let settled = plain.is_some_and(|(r, finite)| finite && r < tolerance);
+        let accelerated = !settled && accelerator.is_some();
         let restarted = !settled
             && accelerator
                 .is_some_and(|acc| acc.accelerate(k, &mut w.next, &w.current, &w.previous));
+        if let Some(b) = bound.filter(|_| accelerated) {
+            bounded = bound_corrections(&w.target, &mut w.next, b);
+        }
         let (current, next) = (&w.current, &w.next);
         let (increment, finite) = max_and_finite(n, |j| (next[j] - current[j]).norm());
         std::mem::swap(&mut w.previous, &mut w.current);
@@ -801,8 +881,28 @@ impl OuterIteration<'_> {
             increment,
             finite: finite && plain_finite,
             restarted,
+            bounded,
         }
     }
+}
+
+/// Moves every `D_j` farther than `bound` from its inertial target `T_j = s_j - x_j` back
+/// onto that ball (docs/design.md eq. 2.17a); returns how many it moved. A NaN is left for
+/// the stop test.
+fn bound_corrections(target: &[Vec3], d: &mut [Vec3], bound: f64) -> usize {
+    d.par_iter_mut()
+        .zip(target.par_iter())
+        .map(|(d, t)| {
+            let correction = *d - t;
+            let length = correction.norm();
+            if length > bound {
+                *d = t + correction * (bound / length);
+                1
+            } else {
+                0
+            }
+        })
+        .sum()
 }
 
 /// What one outer iteration's acceleration and shift found.
@@ -815,6 +915,8 @@ struct Advance {
     finite: bool,
     /// Whether the accelerator restarted.
     restarted: bool,
+    /// Particles the correction bound moved (in the iteration's last application).
+    bounded: usize,
 }
 
 impl OuterOutcome {
@@ -931,7 +1033,19 @@ fn xsph(
 
 #[cfg(test)]
 mod tests {
-    use super::{GROWTH_LIMIT, GrowthGuard};
+    use super::{GROWTH_LIMIT, GrowthGuard, countable};
+    use crate::SetupError;
+
+    #[test]
+    fn a_set_beyond_u32_indices_is_refused() {
+        assert!(countable("fluid", u32::MAX as usize).is_ok());
+        match countable("boundary", u32::MAX as usize + 1) {
+            Err(SetupError::TooManyParticles { set, count, .. }) => {
+                assert_eq!((set, count), ("boundary", u32::MAX as usize + 1));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 
     #[test]
     fn safeguard_fires_only_on_sustained_growth_above_the_first_displacement() {

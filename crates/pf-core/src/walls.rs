@@ -1,12 +1,20 @@
-//! Container walls that hold (docs/design.md §2.9): a fluid particle that ends a step
-//! outside the container box is put back on the wall plane it crossed, and the part of its
-//! velocity that points into that wall is removed. The boundary particles still give the
-//! wall its pressure; this only stops a particle that one step carried through them.
+//! Container walls and obstacles that hold (docs/design.md §2.9): a fluid particle that
+//! ends a step outside the container box is put back on the wall plane it crossed, one that
+//! ends it inside an obstacle just outside the obstacle's closest surface point, and the
+//! part of its velocity that points into that wall or surface is removed. The boundary
+//! particles still give them their pressure; this only stops a particle that one step
+//! carried through them.
+
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use crate::Vec3;
-use crate::particles::Aabb;
+use crate::particles::{Aabb, Region};
+
+/// How far outside an obstacle's surface, in units of the particle spacing `d`, a particle
+/// the step carried into it is put back: off the surface, so that the inside test is clear.
+pub const OBSTACLE_CLEARANCE: f64 = 1e-6;
 
 /// What the container's walls do to fluid that crosses them in a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -24,6 +32,34 @@ pub fn collide(container: &Aabb, x: &mut [Vec3], v: &mut [Vec3]) -> usize {
     x.par_iter_mut()
         .zip(v.par_iter_mut())
         .map(|(x, v)| usize::from(put_back(container, x, v)))
+        .sum()
+}
+
+/// Puts every particle inside an obstacle back just outside its closest surface point
+/// (`clearance` m off it, along the direction from the particle to that point) and removes
+/// its velocity into the surface (docs/design.md eq. 2.18b); returns how many were inside.
+pub fn push_out(
+    obstacles: &[Arc<dyn Region>],
+    clearance: f64,
+    x: &mut [Vec3],
+    v: &mut [Vec3],
+) -> usize {
+    if obstacles.is_empty() {
+        return 0;
+    }
+    x.par_iter_mut()
+        .zip(v.par_iter_mut())
+        .map(|(x, v)| {
+            let Some(o) = obstacles.iter().find(|o| o.contains(x)) else {
+                return 0;
+            };
+            let q = o.closest_surface_point(x);
+            let out = (q - *x).try_normalize(0.0).unwrap_or_else(Vec3::zeros);
+            *x = q + out * clearance;
+            let into = v.dot(&out).min(0.0);
+            *v -= out * into;
+            1
+        })
         .sum()
 }
 

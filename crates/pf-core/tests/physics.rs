@@ -24,6 +24,7 @@ fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
         viscosity: 0.0,
         container: None,
         walls: Walls::Collide,
+        max_correction: None,
     }
 }
 
@@ -288,4 +289,56 @@ fn walls_hold_a_block_fired_at_them_without_boundary_particles() {
     let (escaped, contacts, _) = run(Walls::Pass);
     assert!(escaped > 0, "without the walls the block leaves");
     assert_eq!(contacts, 0);
+}
+
+/// Without a container, a block flying away from another one leaves the first grid; the
+/// grid grows so that it still holds every particle (none clamped into its border cells),
+/// the flying lattice keeps its neighbourhoods, and the resting block is left as it is.
+#[test]
+fn the_neighbour_grid_grows_with_fluid_that_flies_away() {
+    let s = scheme(0.0, Relaxation::NeighborCount, STOP);
+    let rest = block(4, 0.06, Vec3::zeros());
+    let flying = block(4, 0.06, Vec3::new(20.0, 10.0, -5.0));
+    let shift = Vec3::new(0.3, 0.0, 0.0);
+    let x: Vec<Vec3> = rest
+        .positions()
+        .iter()
+        .copied()
+        .chain(flying.positions().iter().map(|p| p + shift))
+        .collect();
+    let v: Vec<Vec3> = rest
+        .velocities()
+        .iter()
+        .chain(flying.velocities())
+        .copied()
+        .collect();
+    let mut sim = Stepper::new(s, Fluid::new(x, v).unwrap(), vec![]).unwrap();
+    let first = *sim.grid_domain();
+    let mut solver = diagonal();
+    let pairs = sim
+        .step(&mut solver)
+        .map(|_| sim.neighbours().fluid().edges())
+        .unwrap();
+    for _ in 0..60 {
+        sim.step(&mut solver).unwrap();
+    }
+    let x = sim.fluid().positions_by_id();
+    assert!(
+        !x.iter().all(|p| first.contains(p)),
+        "the block left the first grid"
+    );
+    assert!(
+        x.iter().all(|p| sim.grid_domain().contains(p)),
+        "the grid did not grow"
+    );
+    assert!(pairs > 0 && sim.neighbours().fluid().edges() > 0);
+    let centroid = |ids: std::ops::Range<usize>| {
+        let n = ids.len() as f64;
+        ids.map(|i| x[i]).sum::<Vec3>() / n
+    };
+    let start_flying = flying.positions().iter().sum::<Vec3>() / 64.0 + shift;
+    let moved = centroid(64..128) - start_flying;
+    assert!(close(moved.x, 20.0 * 61.0 * 0.002, 1e-6), "{moved:?}");
+    let rest_moved = centroid(0..64) - rest.positions().iter().sum::<Vec3>() / 64.0;
+    assert!(rest_moved.norm() < 1e-9, "{rest_moved:?}");
 }

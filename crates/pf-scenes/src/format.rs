@@ -101,6 +101,10 @@ pub struct Scene {
     /// XSPH viscosity coefficient.
     #[serde(default = "viscosity")]
     pub viscosity: f64,
+    /// The bound on a particle's correction per step, in units of `d` (docs/design.md eq.
+    /// 2.17a); absent: unbounded (the paper's method).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_correction: Option<f64>,
     /// Number of steps `pfbench run` does unless `--steps` says otherwise.
     #[serde(default = "steps")]
     pub steps: usize,

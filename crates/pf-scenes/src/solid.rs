@@ -161,6 +161,18 @@ impl Solid {
         crossings % 2 == 1
     }
 
+    /// The point of the surface closest to `p` (over every triangle: the query is for the
+    /// rare particle a step carried inside).
+    pub fn closest_point(&self, p: &Vec3) -> Vec3 {
+        (0..self.mesh.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.mesh.corners(t);
+                closest_on_triangle(p, &a, &b, &c)
+            })
+            .min_by(|q, r| (q - p).norm_squared().total_cmp(&(r - p).norm_squared()))
+            .unwrap_or(*p)
+    }
+
     /// Whether some point of the surface lies within `distance` of `p`.
     pub fn near_surface(&self, p: &Vec3, distance: f64) -> bool {
         if !self.bounds.expanded(distance).contains(p) {
@@ -204,6 +216,21 @@ impl Obstacle {
 impl Region for Obstacle {
     fn contains(&self, p: &Vec3) -> bool {
         self.inside(p)
+    }
+
+    /// The closest surface point of the parts that contain `p` (of every part if none does).
+    fn closest_surface_point(&self, p: &Vec3) -> Vec3 {
+        let containing: Vec<&Solid> = self.parts.iter().filter(|s| s.inside(p)).collect();
+        let parts = if containing.is_empty() {
+            self.parts.iter().collect()
+        } else {
+            containing
+        };
+        parts
+            .into_iter()
+            .map(|s| s.closest_point(p))
+            .min_by(|q, r| (q - p).norm_squared().total_cmp(&(r - p).norm_squared()))
+            .unwrap_or(*p)
     }
 }
 

@@ -86,6 +86,9 @@ pub fn validate(scene: &Scene) -> Result<(), Invalid> {
             ),
         );
     }
+    if let Some(b) = scene.max_correction {
+        positive("max_correction", b)?;
+    }
     if scene.steps == 0 {
         return fail("steps", "must be at least 1");
     }

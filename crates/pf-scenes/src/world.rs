@@ -194,6 +194,7 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
         container: scene
             .container
             .map(|c| Aabb::new(Vec3::from(c.min), Vec3::from(c.max))),
+        max_correction: scene.max_correction,
         walls: match scene.walls {
             WallsSpec::Collide => Walls::Collide,
             WallsSpec::Pass => Walls::Pass,

@@ -433,6 +433,64 @@ fn step_twice(world: World) -> Result<(), proptest::test_runner::TestCaseError> 
 /// note quote it).
 const MUTATION_CASES: u32 = 3000;
 
+/// The cases of the long fuzz run (`cargo test --release -p pf-scenes --test scenes --
+/// --ignored`); `PF_FUZZ_CASES` overrides it. README gives its last count and result.
+const LONG_FUZZ_CASES: u32 = 20_000;
+
+/// The scene files the mutations start from.
+fn fuzzed_files() -> Vec<&'static str> {
+    vec![
+        "dam_break_small.json",
+        "obstacle_small.json",
+        "hydrostatic_column.json",
+        "stability/impact.json",
+        "stability/coincident_pair.json",
+        "stability/over_dense.json",
+    ]
+}
+
+/// Parsing (with validation) a randomly mutated scene file returns a scene or an error that
+/// names the file, and never panics; a scene that parses builds or errors too, unless it
+/// asks for more than a million particles (left out: that is a big scene, not bad input); a
+/// world that builds becomes a stepper (or the core refuses its domain as too large for the
+/// grid) and takes two steps with the diagonal solver, unless it has more than
+/// `STEPPED_PARTICLES` fluid particles (left out to keep the test in seconds).
+fn mutated_scene_parses_or_fails_cleanly(
+    file: &str,
+    edits: &[Mutation],
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    let text = std::fs::read_to_string(bench_scenes().join(file)).unwrap();
+    let mutated = edits.iter().fold(text, |t, m| apply(&t, m));
+    let scene = match parse(&mutated, "mutated.json") {
+        Ok(scene) => scene,
+        Err(e) => {
+            proptest::prop_assert!(e.to_string().starts_with("mutated.json"), "{}", e);
+            return Ok(());
+        }
+    };
+    let lattice: f64 = scene
+        .fluid_blocks
+        .iter()
+        .map(|b| {
+            pf_scenes::generate::lattice_counts(b, scene.particle_radius)
+                .iter()
+                .map(|&n| n as f64)
+                .product::<f64>()
+        })
+        .sum();
+    let walls = scene.container.map_or(0.0, |c| {
+        let a = |k: usize| (c.max[k] - c.min[k]) / scene.particle_radius;
+        2.0 * (a(0) * a(1) + a(1) * a(2) + a(0) * a(2))
+    });
+    if lattice + walls < 1e6
+        && scene.obstacles.iter().all(|o| o.scale < 10.0)
+        && let Ok(world) = World::build(&scene)
+    {
+        step_twice(world)?;
+    }
+    Ok(())
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::test_runner::Config {
         cases: MUTATION_CASES,
@@ -440,46 +498,32 @@ proptest::proptest! {
         ..proptest::test_runner::Config::default()
     })]
 
-    /// Parsing (with validation) a randomly mutated scene file returns a scene or an error
-    /// that names the file, and never panics; a scene that parses builds or errors too,
-    /// unless it asks for more than a million particles (left out: that is a big scene, not
-    /// bad input); a world that builds becomes a stepper (or the core refuses its domain as
-    /// too large for the grid) and takes two steps with the diagonal solver, unless it has
-    /// more than `STEPPED_PARTICLES` fluid particles (left out to keep the test in seconds).
+    /// [`mutated_scene_parses_or_fails_cleanly`] on `MUTATION_CASES` random mutations.
     #[test]
     fn mutated_scene_files_parse_or_fail_cleanly(
-        file in proptest::sample::select(vec![
-            "dam_break_small.json", "obstacle_small.json", "hydrostatic_column.json",
-            "stability/impact.json", "stability/coincident_pair.json", "stability/over_dense.json",
-        ]),
+        file in proptest::sample::select(fuzzed_files()),
         edits in proptest::collection::vec(mutation(), 1..4),
     ) {
-        let text = std::fs::read_to_string(bench_scenes().join(file)).unwrap();
-        let mutated = edits.iter().fold(text, |t, m| apply(&t, m));
-        match parse(&mutated, "mutated.json") {
-            Ok(scene) => {
-                let lattice: f64 = scene
-                    .fluid_blocks
-                    .iter()
-                    .map(|b| {
-                        pf_scenes::generate::lattice_counts(b, scene.particle_radius)
-                            .iter()
-                            .map(|&n| n as f64)
-                            .product::<f64>()
-                    })
-                    .sum();
-                let walls = scene.container.map_or(0.0, |c| {
-                    let a = |k: usize| (c.max[k] - c.min[k]) / scene.particle_radius;
-                    2.0 * (a(0) * a(1) + a(1) * a(2) + a(0) * a(2))
-                });
-                if lattice + walls < 1e6
-                    && scene.obstacles.iter().all(|o| o.scale < 10.0)
-                    && let Ok(world) = World::build(&scene)
-                {
-                    step_twice(world)?;
-                }
-            }
-            Err(e) => proptest::prop_assert!(e.to_string().starts_with("mutated.json"), "{}", e),
-        }
+        mutated_scene_parses_or_fails_cleanly(file, &edits)?;
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config {
+        cases: std::env::var("PF_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(LONG_FUZZ_CASES),
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_f0a2),
+        ..proptest::test_runner::Config::default()
+    })]
+
+    /// The long fuzz run: the same property on `LONG_FUZZ_CASES` mutations of up to six
+    /// edits, from a fixed seed (ignored by default; minutes in release).
+    #[test]
+    #[ignore]
+    fn long_fuzz_of_mutated_scene_files(
+        file in proptest::sample::select(fuzzed_files()),
+        edits in proptest::collection::vec(mutation(), 1..7),
+    ) {
+        mutated_scene_parses_or_fails_cleanly(file, &edits)?;
     }
 }

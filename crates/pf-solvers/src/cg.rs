@@ -6,7 +6,7 @@ use pf_core::{
 };
 
 use crate::inner::{InnerStop, TOLERANCE, max_iterations};
-use crate::ops::{axpy, dot3, fit, norm, safe_ratio, scale_by_inverse};
+use crate::ops::{axpy, column_norms, dot3, fit, masked_ratio, scale_by_inverse};
 use crate::spec::{BackendEntry, Param, Part, Range, SpecError};
 
 const PRECONDITIONER: Param = Param::new(
@@ -110,31 +110,60 @@ impl GlobalSolver for ConjugateGradient {
         b: &[Vec3],
         x: &mut [Vec3],
     ) -> Result<InnerStats, SolveError> {
-        let b_norm = norm(b);
+        let b_norm = column_norms(b);
         system.residual(b, x, &mut self.r);
         self.precondition(system);
         self.p.copy_from_slice(&self.z);
         let mut rz = dot3(&self.r, &self.z);
-        let mut r_norm = norm(&self.r);
+        let mut r_norm = column_norms(&self.r);
         let mut iterations = 0;
-        while iterations < self.stop.max_iterations && !self.stop.met(r_norm, b_norm) {
+        while iterations < self.stop.max_iterations && !self.stop.met(&r_norm, &b_norm) {
+            // A column that met its target (or is solved exactly) is left as it is.
+            let live = [0, 1, 2].map(|c| {
+                rz[c] != 0.0 && !(self.stop.tol > 0.0 && self.stop.column_met(&r_norm, &b_norm, c))
+            });
             system.apply(&self.p, &mut self.q);
-            let alpha = safe_ratio(&rz, &dot3(&self.p, &self.q));
+            let curvature = dot3(&self.p, &self.q);
+            breakdown(iterations, &rz, &curvature, live)?;
+            let alpha = masked_ratio(&rz, &curvature, live);
             axpy(&alpha, &self.p, x);
             axpy(&-alpha, &self.q, &mut self.r);
             self.precondition(system);
             let rz_next = dot3(&self.r, &self.z);
-            let beta = safe_ratio(&rz_next, &rz);
+            let beta = masked_ratio(&rz_next, &rz, live);
             for (p, z) in self.p.iter_mut().zip(&self.z) {
                 *p = z + beta.component_mul(p);
             }
-            rz = rz_next;
-            r_norm = norm(&self.r);
+            rz = Vec3::from_fn(|c, _| if live[c] { rz_next[c] } else { rz[c] });
+            r_norm = column_norms(&self.r);
             iterations += 1;
         }
         Ok(InnerStats {
             iterations,
-            residual: InnerStop::relative(r_norm, b_norm),
+            residual: InnerStop::relative(&r_norm, &b_norm),
         })
+    }
+}
+
+/// A breakdown: a live column whose `r . z` or curvature `p . A p` is not positive and finite
+/// (A or the preconditioner not SPD, or a non-finite iterate).
+fn breakdown(
+    iteration: usize,
+    rz: &Vec3,
+    curvature: &Vec3,
+    live: [bool; 3],
+) -> Result<(), SolveError> {
+    let healthy = |c: usize| {
+        rz[c] > 0.0 && curvature[c] > 0.0 && curvature[c].is_finite() && rz[c].is_finite()
+    };
+    match (0..3).find(|&c| live[c] && !healthy(c)) {
+        None => Ok(()),
+        Some(column) => Err(SolveError::Breakdown {
+            backend: "cg",
+            iteration,
+            column,
+            curvature: curvature[column],
+            residual: rz[column],
+        }),
     }
 }

@@ -5,7 +5,7 @@
 //! `omega_{t+1} = 4/(4 - rho^2 omega_t)`. When the global step's displacement
 //! `max_j |X~_j(k+1) - X_j(k)|` grows from one iteration to the next, the schedule restarts
 //! at `omega_1 = 1`. With `rho = auto` the estimate is made in each step from the ratio of
-//! the last two unaccelerated displacements, `delta_S / delta_{S-1}`, times a safety factor;
+//! the last two unaccelerated residual 2-norms, `r_S / r_{S-1}`, times a safety factor;
 //! with `rho = adaptive` the step decides when to start and with which rho, and raises or
 //! lowers it as it goes ([`crate::adaptive_rho`]).
 
@@ -203,8 +203,8 @@ impl ChebyshevParams {
     }
 }
 
-/// The online estimate from two successive unaccelerated displacements (none when they do
-/// not give a positive finite ratio).
+/// The online estimate from two successive unaccelerated residual 2-norms
+/// `|X~(k+1) - X(k)|_2` (none when they do not give a positive finite ratio).
 pub fn estimate_rho(before: f64, last: f64) -> Option<f64> {
     let ratio = last / before;
     (ratio.is_finite() && ratio > 0.0).then(|| (AUTO_SAFETY * ratio).min(AUTO_MAX))
@@ -220,6 +220,8 @@ pub struct Chebyshev {
     t: usize,
     omega: f64,
     last_displacement: f64,
+    /// The previous iteration's plain residual `|X~(k+1) - X(k)|_2` (for `rho = auto`).
+    last_residual: f64,
     /// Switched off by the divergence safeguard for the rest of the step.
     off: bool,
     /// The estimate of `rho = adaptive`.
@@ -240,6 +242,7 @@ impl Chebyshev {
             t: 0,
             omega: 1.0,
             last_displacement: f64::INFINITY,
+            last_residual: f64::INFINITY,
             off: false,
             adaptive: (params.rho == Rho::Adaptive).then(|| AdaptiveRho::new(params.adaptive)),
         }
@@ -269,11 +272,13 @@ impl Chebyshev {
         if p.rho == Rho::Auto
             && k == p.delay
             && k > 0
-            && let Some(rho) = estimate_rho(self.last_displacement, displacement)
+            && let Some(r) = residual
+            && let Some(rho) = estimate_rho(self.last_residual, r)
         {
             self.rho = rho;
         }
         self.last_displacement = displacement;
+        self.last_residual = residual.unwrap_or(f64::INFINITY);
         let mut restarted = p.restart && grew && self.t > 1;
         if restarted {
             self.t = 0;
@@ -304,6 +309,7 @@ impl Accelerator for Chebyshev {
         self.t = 0;
         self.omega = 1.0;
         self.last_displacement = f64::INFINITY;
+        self.last_residual = f64::INFINITY;
         self.off = false;
         if let Some(a) = &mut self.adaptive {
             a.begin_step(tolerance);
@@ -312,7 +318,10 @@ impl Accelerator for Chebyshev {
     }
 
     fn fall_back(&mut self) {
+        // The schedule ends with the acceleration: no restart is counted after it.
         self.off = true;
+        self.t = 0;
+        self.omega = 1.0;
     }
 
     fn rho(&self) -> Option<f64> {
@@ -331,7 +340,9 @@ impl Accelerator for Chebyshev {
     ) -> bool {
         let n = next.len();
         let (displacement, _) = max_and_finite(n, |j| (next[j] - current[j]).norm());
-        let residual = self.adaptive.is_some().then(|| distance(next, current));
+        // The rho estimates (auto and adaptive) use 2-norms (docs/design.md eq. 5.5).
+        let estimates = self.adaptive.is_some() || self.params.rho == Rho::Auto;
+        let residual = estimates.then(|| distance(next, current));
         let restarted = self.advance(k, displacement, residual);
         let (omega, gamma) = (self.omega, self.params.gamma);
         // omega = gamma = 1 is the plain iterate: left as it is, bit for bit.
@@ -355,6 +366,40 @@ mod tests {
         assert_eq!(estimate_rho(0.0, 1.0), None);
         assert_eq!(estimate_rho(1.0, 0.0), None);
         assert_eq!(estimate_rho(f64::NAN, 1.0), None);
+    }
+
+    /// After the divergence safeguard's fall-back the schedule is over: growing
+    /// displacements no longer count as restarts, and the iterate is left unaccelerated.
+    #[test]
+    fn no_restart_is_counted_after_the_fall_back() {
+        let mut c = Chebyshev::new(ChebyshevParams {
+            rho: Rho::Fixed(0.9),
+            delay: 0,
+            gamma: 1.0,
+            schedule: Schedule::Wscg,
+            restart: true,
+            adaptive: Default::default(),
+        });
+        c.begin_step(0.0);
+        let x = |v: f64| vec![Vec3::new(v, 0.0, 0.0)];
+        let (mut previous, mut current) = (x(0.0), x(0.0));
+        for k in 0..4 {
+            let mut next = x(current[0].x + 1.0 / (k + 1) as f64);
+            c.accelerate(k, &mut next, &current, &previous);
+            (previous, current) = (current, next);
+        }
+        assert!(c.t > 1);
+        c.fall_back();
+        for k in 4..8 {
+            let plain = current[0].x + 10.0 * k as f64;
+            let mut next = x(plain);
+            assert!(
+                !c.accelerate(k, &mut next, &current, &previous),
+                "iteration {k}"
+            );
+            assert_eq!(next[0].x, plain);
+            (previous, current) = (current, next);
+        }
     }
 
     #[test]

@@ -1,5 +1,9 @@
-//! The inner stop rule shared by the iterative backends: stop when the relative residual
-//! `||b - A x||_F / ||b||_F` is below `tol`, or after `max_iterations`.
+//! The inner stop rule shared by the iterative backends: stop when every column's relative
+//! residual `|b_c - A x_c|_2 / |b_c|_2` is below `tol` (docs/design.md §3), or after
+//! `max_iterations`. Per column, not one Frobenius norm over the three: a column with a
+//! small right-hand side (a nearly planar motion's z) would otherwise be under-resolved.
+
+use pf_core::Vec3;
 
 use crate::spec::{Interval, Param, Part, Range, SpecError};
 
@@ -32,10 +36,17 @@ impl InnerStop {
         max_iterations: 1,
     };
 
-    /// Whether residual norm `r` meets the target for right-hand side norm `b`; a zero `tol`
-    /// is never met, so a fixed-count solve always does its iterations.
-    pub fn met(&self, r: f64, b: f64) -> bool {
-        self.tol > 0.0 && r <= self.tol * b
+    /// Whether every column meets the target, the residual's column norms `r` against the
+    /// right-hand side's `b`; a zero `tol` is never met, so a fixed-count solve always does
+    /// its iterations.
+    pub fn met(&self, r: &Vec3, b: &Vec3) -> bool {
+        self.tol > 0.0 && (0..3).all(|c| self.column_met(r, b, c))
+    }
+
+    /// Whether column `c` meets the target: `|r_c| <= tol |b_c|`, or `|r_c|` at the rounding
+    /// level of the whole block (`<= eps |b|_F`, a column whose right-hand side is zero).
+    pub fn column_met(&self, r: &Vec3, b: &Vec3, c: usize) -> bool {
+        r[c] <= self.tol * b[c] || r[c] <= f64::EPSILON * b.norm()
     }
 
     /// The stop rule of a part with [`TOLERANCE`] and [`max_iterations`].
@@ -46,8 +57,11 @@ impl InnerStop {
         })
     }
 
-    /// The relative residual reported (`r` itself when `b` is zero).
-    pub fn relative(r: f64, b: f64) -> f64 {
-        if b > 0.0 { r / b } else { r }
+    /// The relative residual reported: the largest column's `|r_c| / |b_c|` (`|r_c|` itself
+    /// where `b_c` is zero).
+    pub fn relative(r: &Vec3, b: &Vec3) -> f64 {
+        (0..3)
+            .map(|c| if b[c] > 0.0 { r[c] / b[c] } else { r[c] })
+            .fold(0.0, f64::max)
     }
 }

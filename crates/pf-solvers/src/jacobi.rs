@@ -6,7 +6,7 @@ use pf_core::{
 use rayon::prelude::*;
 
 use crate::inner::{InnerStop, TOLERANCE, max_iterations};
-use crate::ops::{fit, norm};
+use crate::ops::{column_norms, fit};
 use crate::spec::BackendEntry;
 
 /// The `jacobi` backend.
@@ -57,13 +57,13 @@ impl GlobalSolver for Jacobi {
         b: &[Vec3],
         x: &mut [Vec3],
     ) -> Result<InnerStats, SolveError> {
-        let b_norm = norm(b);
+        let b_norm = column_norms(b);
         let mut iterations = 0;
         loop {
             system.residual(b, x, &mut self.r);
-            let r_norm = norm(&self.r);
-            let relative = InnerStop::relative(r_norm, b_norm);
-            if self.stop.met(r_norm, b_norm) {
+            let r_norm = column_norms(&self.r);
+            let relative = InnerStop::relative(&r_norm, &b_norm);
+            if self.stop.met(&r_norm, &b_norm) {
                 return Ok(InnerStats {
                     iterations,
                     residual: relative,

@@ -84,6 +84,18 @@ impl Ldlt {
     }
 }
 
+/// The bytes a factorisation holds (docs/design.md §3.2): L's values with at most one row
+/// index each (the simplicial layout; a supernodal factor stores fewer) and its column
+/// starts, the assembled upper triangle `A`, the AMD permutation and its inverse, the three
+/// right-hand sides and faer's workspace.
+fn memory_need(symbolic: &SymbolicCholesky<usize>, a: &UpperCsc, req: StackReq) -> usize {
+    let (real, index) = (size_of::<f64>(), size_of::<usize>());
+    let n = a.dim;
+    let factor = symbolic.len_val() * (real + index) + (n + 1) * index;
+    let matrix = a.values.len() * (real + index) + (n + 1) * index;
+    factor + matrix + 2 * n * index + 3 * n * real + req.size_bytes()
+}
+
 /// A work stack of at least `req`, reusing `memory` while it is large enough.
 fn stack(
     memory: &mut Option<(StackReq, MemBuffer)>,
@@ -134,7 +146,7 @@ impl GlobalSolver for Ldlt {
             symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(3, Par::Seq),
         ]);
-        let bytes = symbolic.len_val() * size_of::<f64>() + req.size_bytes();
+        let bytes = memory_need(symbolic, matrix, req);
         if bytes > *budget_bytes {
             return Err(SolveError::OverBudget {
                 backend: NAME,

@@ -10,9 +10,9 @@ pub fn dot3(a: &[Vec3], b: &[Vec3]) -> Vec3 {
     deterministic_sum(a.len(), |j| a[j].component_mul(&b[j]))
 }
 
-/// The Frobenius norm of the N x 3 block.
-pub fn norm(a: &[Vec3]) -> f64 {
-    dot3(a, a).sum().sqrt()
+/// The column norms `(|a_x|_2, |a_y|_2, |a_z|_2)` of the N x 3 block.
+pub fn column_norms(a: &[Vec3]) -> Vec3 {
+    dot3(a, a).map(f64::sqrt)
 }
 
 /// The Frobenius norm of `a - b` (an outer iteration's residual `|X~ - X|_2`), without
@@ -35,10 +35,10 @@ pub fn scale_by_inverse(diag: &[f64], r: &[Vec3], out: &mut [Vec3]) {
         .for_each(|(o, (r, d))| *o = r / *d);
 }
 
-/// Column-wise `num / den`, with 0 where the denominator is not positive (a column that has
-/// converged exactly, or a breakdown).
-pub fn safe_ratio(num: &Vec3, den: &Vec3) -> Vec3 {
-    Vec3::from_fn(|c, _| if den[c] > 0.0 { num[c] / den[c] } else { 0.0 })
+/// Column-wise `num / den` in the columns `live` marks, 0 in the others (a column that has
+/// converged); the caller checks that a live denominator is positive.
+pub fn masked_ratio(num: &Vec3, den: &Vec3, live: [bool; 3]) -> Vec3 {
+    Vec3::from_fn(|c, _| if live[c] { num[c] / den[c] } else { 0.0 })
 }
 
 /// Resizes a work buffer to `n` rows (allocates only when the scene grows).

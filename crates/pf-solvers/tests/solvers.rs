@@ -744,3 +744,62 @@ fn the_residual_rule_ends_a_converged_step_on_the_plain_iterate() {
         assert!(converged > 0, "{measure:?}: no step converged");
     }
 }
+
+/// The inner stop rule holds in every column: from a start that solves x and y exactly, with
+/// a z right-hand side 1e-8 the size of the others, each iterative backend still brings z's
+/// own relative residual below tol (one Frobenius norm over the block was met at once).
+#[test]
+fn the_inner_stop_rule_resolves_a_small_column() {
+    let sim = advanced(&scene("dam_break_small.json", "centered"), "ldlt", 6);
+    let system = system_of(&sim);
+    let at = sim.fluid().positions();
+    let mut b = rhs(system.dim());
+    b.iter_mut().for_each(|v| v.z *= 1e-8);
+    let (exact, _) = solve("ldlt", &system, at, &b);
+    let start: Vec<Vec3> = exact.iter().map(|v| Vec3::new(v.x, v.y, 0.0)).collect();
+    for spec in [
+        "cg:tol=1e-6",
+        "cg:precond=jacobi,tol=1e-6",
+        "jacobi:tol=1e-6,max_iterations=100000",
+    ] {
+        let mut solver = from_spec(spec).unwrap();
+        let context = PrepareContext::new(&system, at, at);
+        solver.backend_mut().prepare(&context).unwrap();
+        let mut x = start.clone();
+        let stats = solver.backend_mut().solve(&system, &b, &mut x).unwrap();
+        let mut r = vec![Vec3::zeros(); b.len()];
+        system.residual(&b, &x, &mut r);
+        for c in 0..3 {
+            let column = |v: &[Vec3]| v.iter().map(|p| p[c] * p[c]).sum::<f64>().sqrt();
+            let relative = column(&r) / column(&b);
+            assert!(
+                relative <= 1.01e-6,
+                "{spec}: column {c} relative residual {relative:e} after {} iterations",
+                stats.iterations
+            );
+        }
+    }
+}
+
+/// CG reports a breakdown instead of carrying on: a non-finite right-hand side gives a
+/// non-finite `r.z`, and the solve fails naming the inner iteration and the column.
+#[test]
+fn cg_reports_a_breakdown() {
+    let sim = advanced(&scene("dam_break_small.json", "centered"), "ldlt", 2);
+    let system = system_of(&sim);
+    let at = sim.fluid().positions();
+    let mut b = rhs(system.dim());
+    b[7].y = f64::NAN;
+    for spec in ["cg", "cg-1", "cg:precond=jacobi"] {
+        let mut solver = from_spec(spec).unwrap();
+        let context = PrepareContext::new(&system, at, at);
+        solver.backend_mut().prepare(&context).unwrap();
+        let mut x = vec![Vec3::zeros(); b.len()];
+        match solver.backend_mut().solve(&system, &b, &mut x) {
+            Err(SolveError::Breakdown {
+                iteration, column, ..
+            }) => assert_eq!((iteration, column), (0, 1), "{spec}"),
+            other => panic!("{spec}: expected a breakdown, got {other:?}"),
+        }
+    }
+}

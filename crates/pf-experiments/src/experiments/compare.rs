@@ -12,10 +12,11 @@ use pf_scenes::Scene;
 use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
 use pf_solvers::Registry;
 
+use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed, first_blow_up};
 use super::defaults::{PAPER_SOLVERS, reference_solver};
 use super::options::{
-    OutputArgs, Repeats, Taus, at_least_one, parse_formulation, parse_relaxation, parse_repeats,
-    parse_seconds, parse_stop_measure, parse_taus, parse_time_step, split_specs,
+    OutputArgs, Repeats, Taus, at_least_one, parse_formulation, parse_positive, parse_relaxation,
+    parse_repeats, parse_seconds, parse_stop_measure, parse_taus, parse_time_step, split_specs,
 };
 use super::phases::phases;
 use super::setup::Setup;
@@ -31,7 +32,7 @@ use crate::render::publish;
 use crate::schema::SCHEMA_VERSION;
 use crate::schema::case::CaseSummary;
 use crate::schema::compare::{
-    Bounds, CompareReport, ReferenceConvergence, RunResult, SceneResult, StepSeries, Timing,
+    BlowUp, Bounds, CompareReport, ReferenceConvergence, RunResult, SceneResult, StepSeries, Timing,
 };
 use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource, Stop, Task};
 use crate::schema::status::RunStatus;
@@ -65,6 +66,10 @@ pub struct CompareArgs {
     /// map's fixed-point residual; the same bound for every accelerator).
     #[arg(long, value_parser = parse_stop_measure)]
     pub stop_on: Option<StopMeasureSpec>,
+    /// Bound every particle's correction per step to B d (docs/design.md eq. 2.17a; off by
+    /// default, the paper's method).
+    #[arg(long, value_name = "B", value_parser = parse_positive)]
+    pub max_correction: Option<f64>,
     /// Width of the windows of simulated time the phase table cuts each run into (s).
     #[arg(long, default_value_t = 0.25, value_parser = parse_seconds)]
     pub phase_window: f64,
@@ -163,6 +168,7 @@ fn overrides(args: &CompareArgs) -> SceneOverrides {
         time_step: args.time_step,
         relaxation: args.relaxation,
         stop_measure: args.stop_on,
+        max_correction: args.max_correction,
     }
 }
 
@@ -297,7 +303,10 @@ fn collect_scene(
     let Some(summary) = results.get(&reference_id) else {
         return Ok(None);
     };
-    let (reference, reference_rows) = read_run(dir, &reference_id, summary, args.phase_window)?;
+    let limit = BLOW_UP_FACTOR * characteristic_speed(&s.scene);
+    let read =
+        |id: &str, summary: &CaseSummary| read_run(dir, id, summary, args.phase_window, limit);
+    let (reference, reference_rows) = read(&reference_id, summary)?;
     let convergence = reference_convergence(summary.tau, &reference_rows);
     let judge_against = Against {
         positions: reference.positions.as_deref(),
@@ -313,7 +322,7 @@ fn collect_scene(
             let Some((id, first)) = trials.first() else {
                 continue;
             };
-            let (run, _) = read_run(dir, id, first, args.phase_window)?;
+            let (run, _) = read(id, first)?;
             let mut result = judge(run, Some(&judge_against), &convergence, first, bounds);
             let means: Vec<f64> = trials
                 .iter()
@@ -355,13 +364,14 @@ fn reference_convergence(tau: f64, rows: &[StepRow]) -> ReferenceConvergence {
     }
 }
 
-/// A case's result as a comparison run (not yet judged), with its per-step series and
-/// phases, and its steps.
+/// A case's result as a comparison run (not yet judged), with its per-step series, phases
+/// and first step faster than `blow_up_speed` (m/s), and its steps.
 fn read_run(
     dir: &Path,
     id: &str,
     summary: &CaseSummary,
     phase_window: f64,
+    blow_up_speed: f64,
 ) -> Result<(Judged, Vec<StepRow>)> {
     let case = case_dir(dir, id);
     let rows = read_steps(&case.join("steps.csv")).unwrap_or_default();
@@ -395,6 +405,11 @@ fn read_run(
             timing: None,
             phases: phases(&rows, phase_window),
             judged_by_unconverged_reference: false,
+            blow_up: first_blow_up(&rows, blow_up_speed).map(|(step, speed_m_s)| BlowUp {
+                step,
+                speed_m_s,
+                limit_m_s: blow_up_speed,
+            }),
         },
     };
     Ok((judged, rows))
@@ -469,6 +484,13 @@ fn physical_artifacts(r: &RunResult, bounds: &Bounds) -> Vec<String> {
     // A NaN or a blow-up ends the run (status diverged), its message naming the step.
     if r.status != RunStatus::Completed {
         artifacts.push(r.message.clone().unwrap_or_else(|| "ended early".into()));
+    }
+    if let Some(b) = r.blow_up {
+        artifacts.push(format!(
+            "blow-up: speed {:.1} m/s > {:.1} m/s ({BLOW_UP_FACTOR} x the scene's characteristic \
+             speed) from step {}",
+            b.speed_m_s, b.limit_m_s, b.step
+        ));
     }
     if let Some(step) = f.first_escape_step {
         artifacts.push(format!(

@@ -2,6 +2,7 @@
 //! it with the runner and collects the case results into its report, which `render`
 //! publishes.
 
+pub mod blow_up;
 pub mod compare;
 pub mod convergence;
 pub mod defaults;

@@ -92,6 +92,14 @@ pub fn parse_stop_measure(text: &str) -> Result<StopMeasureSpec, String> {
     }
 }
 
+/// Parses a positive finite number.
+pub fn parse_positive(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("'{text}' is not a positive number")),
+    }
+}
+
 /// Parses a positive number of seconds.
 pub fn parse_seconds(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {

@@ -60,9 +60,10 @@ pub struct PerfArgs {
     /// Solver spec (the reference's: the exact diagonal solve of `selection`).
     #[arg(long, default_value = "diagonal")]
     pub solver: String,
-    /// Output directory.
-    #[arg(long, default_value = "results/perf")]
-    pub out: PathBuf,
+    /// Output directory; default: a new directory under results/runs/ (scripts/perf.sh
+    /// writes the committed results/perf).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Write into a non-empty output directory (its earlier cases are removed).
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
@@ -147,7 +148,7 @@ pub fn perf(args: &PerfArgs, registry: &Arc<Registry>) -> Result<PerfOutcome> {
     }
     let output = OutputArgs {
         threads: None,
-        out: Some(args.out.clone()),
+        out: args.out.clone(),
         force: args.force,
         resume: args.resume,
         quiet: args.quiet,

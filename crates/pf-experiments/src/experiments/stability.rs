@@ -7,12 +7,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
-use pf_core::Vec3;
-use pf_scenes::Scene;
 use pf_scenes::format::FormulationSpec;
 use pf_solvers::Registry;
 
-use super::options::{OutputArgs, at_least_one, parse_formulation, split_specs};
+use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed, first_blow_up};
+use super::options::{OutputArgs, at_least_one, parse_formulation, parse_positive, split_specs};
 use super::setup::Setup;
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::solver::check_specs;
@@ -68,21 +67,13 @@ pub struct StabilityArgs {
     /// Largest share of steps at `K_max` of a stable run.
     #[arg(long, default_value_t = 0.25)]
     pub max_kmax_share: f64,
+    /// Bound every particle's correction per step to B d (docs/design.md eq. 2.17a; off by
+    /// default, the paper's method).
+    #[arg(long, value_name = "B", value_parser = parse_positive)]
+    pub max_correction: Option<f64>,
     /// Threads, output directory, --force, --quiet.
     #[command(flatten)]
     pub output: OutputArgs,
-}
-
-/// The scene's characteristic speed: its fastest block plus free fall over its height.
-fn characteristic_speed(scene: &Scene) -> f64 {
-    let g = Vec3::from(scene.gravity).norm();
-    let height = scene.container.map_or(1.0, |c| c.max[1] - c.min[1]);
-    let block = scene
-        .fluid_blocks
-        .iter()
-        .map(|b| Vec3::from(b.velocity).norm())
-        .fold(0.0, f64::max);
-    block + (2.0 * g * height).sqrt()
 }
 
 /// The verdict of one run.
@@ -111,13 +102,16 @@ fn judge(
         RunStatus::Diverged => return verdict(Verdict::Diverged, message.unwrap_or("").into()),
         RunStatus::Completed | RunStatus::Interrupted => {}
     }
-    if let Some(r) = records.iter().find(|r| r.max_speed_m_s > blow_up_speed) {
+    if let Some((step, speed)) = first_blow_up(records, blow_up_speed) {
         return verdict(
             Verdict::Diverged,
-            format!(
-                "blow-up: speed {:.1} m/s > {blow_up_speed:.1} m/s in step {}",
-                r.max_speed_m_s, r.step
-            ),
+            format!("blow-up: speed {speed:.1} m/s > {blow_up_speed:.1} m/s in step {step}"),
+        );
+    }
+    if status == RunStatus::Interrupted {
+        return verdict(
+            Verdict::Incomplete,
+            format!("interrupted after {} steps: not judged", records.len()),
         );
     }
     let mut why = Vec::new();
@@ -210,7 +204,7 @@ fn load_suite(args: &StabilityArgs, bounds: &StabilityBounds) -> Result<Vec<Suit
                 .map_or(String::new(), |s| s.to_string_lossy().into_owned());
             let scene = pf_scenes::load(&file)?;
             let steps = args.steps.unwrap_or(scene.steps);
-            let blow_up_speed = bounds.blow_up_factor * characteristic_speed(&scene).max(1.0);
+            let blow_up_speed = bounds.blow_up_factor * characteristic_speed(&scene);
             Ok(SuiteCase {
                 name,
                 file,
@@ -253,6 +247,7 @@ fn plan(
                 )
                 .with_overrides(SceneOverrides {
                     formulation: Some(f),
+                    max_correction: args.max_correction,
                     ..SceneOverrides::default()
                 });
                 cases.push(case);
@@ -267,7 +262,7 @@ pub fn stability(args: &StabilityArgs, registry: &Arc<Registry>) -> Result<Stabi
     let bounds = StabilityBounds {
         max_density_error: args.max_density_error,
         max_kmax_share: args.max_kmax_share,
-        blow_up_factor: 10.0,
+        blow_up_factor: BLOW_UP_FACTOR,
     };
     let suite = load_suite(args, &bounds)?;
     let solvers = split_specs(&args.solvers);
@@ -284,6 +279,7 @@ pub fn stability(args: &StabilityArgs, registry: &Arc<Registry>) -> Result<Stabi
         metadata: setup.metadata.clone(),
         suite: args.suite.display().to_string(),
         bounds,
+        max_correction: args.max_correction,
         solvers: solvers.clone(),
         formulations: formulations.iter().map(|f| f.name().to_string()).collect(),
         cases: Vec::new(),
@@ -363,4 +359,38 @@ fn collect_case(
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(step: usize) -> StepRow {
+        serde_json::from_value(serde_json::json!({
+            "step": step, "time_s": 0.002 * step as f64, "h_s": 0.002, "total_ms": 1.0,
+            "neighbour_ms": 0.1, "local_ms": 0.3, "global_ms": 0.3, "prepare_ms": 0.0,
+            "other_ms": 0.3, "outer_iterations": 5, "inner_iterations": 5, "restarts": 0,
+            "safeguards": 0, "failed_iteration": null, "rho": null, "stop_residual_d": 1e-4,
+            "status": "converged", "density_error_mean": 1e-4, "density_error_max": 1e-3,
+            "max_speed_m_s": 1.0, "escaped": 0, "factor_entries": 0
+        }))
+        .unwrap()
+    }
+
+    #[test]
+    fn an_interrupted_run_is_not_judged_stable_unless_it_blew_up() {
+        let bounds = StabilityBounds {
+            max_density_error: 0.01,
+            max_kmax_share: 0.5,
+            blow_up_factor: 10.0,
+        };
+        let judged = |status, rows: &[StepRow]| {
+            judge(status, None, rows, &RunFigures::of(rows, 0), &bounds, 20.0).0
+        };
+        let mut rows: Vec<StepRow> = (1..=5).map(row).collect();
+        assert_eq!(judged(RunStatus::Completed, &rows), Verdict::Stable);
+        assert_eq!(judged(RunStatus::Interrupted, &rows), Verdict::Incomplete);
+        rows[3].max_speed_m_s = 50.0;
+        assert_eq!(judged(RunStatus::Interrupted, &rows), Verdict::Diverged);
+    }
 }

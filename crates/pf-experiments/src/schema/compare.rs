@@ -137,6 +137,24 @@ pub struct RunResult {
     /// Its deviation verdict rests on a reference that did not converge.
     #[serde(default)]
     pub judged_by_unconverged_reference: bool,
+    /// The first step faster than the scene's blow-up speed (none: never; and in reports
+    /// written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blow_up: Option<BlowUp>,
+}
+
+/// A speed blow-up (docs/design.md §5): the first step whose fastest particle exceeded
+/// `BLOW_UP_FACTOR` times the scene's characteristic speed.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct BlowUp {
+    /// The step.
+    pub step: usize,
+    /// Its largest speed (m/s).
+    #[serde(with = "real")]
+    pub speed_m_s: f64,
+    /// The limit (m/s).
+    #[serde(with = "real")]
+    pub limit_m_s: f64,
 }
 
 impl RunResult {

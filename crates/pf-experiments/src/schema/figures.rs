@@ -85,6 +85,12 @@ pub struct RunFigures {
     /// First step in which the walls put a particle back.
     #[serde(default)]
     pub first_wall_contact_step: Option<usize>,
+    /// Steps in which the correction bound held a particle at the end (0 without it).
+    #[serde(default)]
+    pub bounded_steps: usize,
+    /// The most particles the correction bound held at the end of a step.
+    #[serde(default)]
+    pub max_bounded: usize,
     /// First step with a NaN or infinite value.
     pub first_non_finite_step: Option<usize>,
     /// First step that diverged (a non-finite value or a blown-up outer iteration).
@@ -156,6 +162,12 @@ impl RunFigures {
             first_escape_step: rows.iter().find(|r| r.escaped > 0).map(|r| r.step),
             wall_contacts: rows.iter().map(|r| r.wall_contacts).sum(),
             first_wall_contact_step: rows.iter().find(|r| r.wall_contacts > 0).map(|r| r.step),
+            bounded_steps: rows.iter().filter(|r| r.bounded_corrections > 0).count(),
+            max_bounded: rows
+                .iter()
+                .map(|r| r.bounded_corrections)
+                .max()
+                .unwrap_or(0),
             first_non_finite_step: rows.iter().find(|r| r.non_finite()).map(|r| r.step),
             first_diverged_step: rows.iter().find(|r| r.diverged()).map(|r| r.step),
         }

@@ -89,6 +89,8 @@ pub struct SceneOverrides {
     pub relaxation: Option<RelaxationSpec>,
     /// What the outer stop rule measures.
     pub stop_measure: Option<StopMeasureSpec>,
+    /// The bound on a particle's correction per step (in d).
+    pub max_correction: Option<f64>,
 }
 
 impl SceneOverrides {
@@ -105,6 +107,9 @@ impl SceneOverrides {
         }
         if let Some(m) = self.stop_measure {
             scene.stop.measure = m;
+        }
+        if self.max_correction.is_some() {
+            scene.max_correction = self.max_correction;
         }
     }
 }

@@ -19,6 +19,9 @@ pub enum Verdict {
     Diverged,
     /// The solver could not run (e.g. `diagonal` on a coupled system, a refused factor).
     Failed,
+    /// The run was interrupted before its last step with no blow-up in the steps it ran:
+    /// too short to judge.
+    Incomplete,
 }
 
 impl Verdict {
@@ -29,15 +32,17 @@ impl Verdict {
             Verdict::Degraded => "degraded",
             Verdict::Diverged => "diverged",
             Verdict::Failed => "failed",
+            Verdict::Incomplete => "incomplete",
         }
     }
 
     /// Every verdict, in the legend's order.
-    pub const ALL: [Verdict; 4] = [
+    pub const ALL: [Verdict; 5] = [
         Verdict::Stable,
         Verdict::Degraded,
         Verdict::Diverged,
         Verdict::Failed,
+        Verdict::Incomplete,
     ];
 }
 
@@ -108,6 +113,10 @@ pub struct StabilityReport {
     pub suite: String,
     /// The bounds.
     pub bounds: StabilityBounds,
+    /// The correction bound every run had (`--max-correction`, in d); none: the paper's
+    /// unbounded method.
+    #[serde(default)]
+    pub max_correction: Option<f64>,
     /// The solvers, in column order.
     pub solvers: Vec<String>,
     /// The formulations run.

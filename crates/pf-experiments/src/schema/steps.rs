@@ -40,7 +40,7 @@ pub struct StepRow {
     pub failed_iteration: Option<usize>,
     /// The accelerator's rho in this step.
     pub rho: Option<f64>,
-    /// The last outer iteration's `max_j |X_j(k+1) - X_j(k)| / d`.
+    /// The last outer iteration's stop-rule quantity (docs/design.md eq. 5.1a or 5.1b) over `d`.
     pub stop_residual_d: f64,
     /// How the step ended.
     pub status: StepOutcome,
@@ -60,6 +60,10 @@ pub struct StepRow {
     /// written before it was recorded).
     #[serde(default)]
     pub wall_contacts: usize,
+    /// Particles whose correction the bound `max_correction` held in the step's last outer
+    /// iteration (0 without it, and in steps.csv files written before it was recorded).
+    #[serde(default)]
+    pub bounded_corrections: usize,
     /// Stored entries of the backend's factorisation (0 for none).
     pub factor_entries: usize,
 }
@@ -95,6 +99,7 @@ impl StepRow {
             max_speed_m_s: r.max_speed,
             escaped: r.escaped,
             wall_contacts: r.wall_contacts,
+            bounded_corrections: r.bounded_corrections,
             factor_entries: r.factor_entries,
         }
     }
@@ -138,6 +143,7 @@ pub(crate) fn test_row(step: usize, h: f64, ms: f64, outer: usize) -> StepRow {
         max_speed_m_s: 0.0,
         escaped: 0,
         wall_contacts: 0,
+        bounded_corrections: 0,
         factor_entries: 0,
     }
 }

@@ -12,6 +12,7 @@ fn verdict_colour(v: Verdict) -> RGBColor {
         Verdict::Degraded => RGBColor(240, 190, 70),
         Verdict::Diverged => RGBColor(220, 80, 70),
         Verdict::Failed => RGBColor(170, 170, 170),
+        Verdict::Incomplete => RGBColor(230, 230, 230),
     }
 }
 

@@ -42,11 +42,20 @@ pub fn stability_markdown(report: &StabilityReport) -> String {
          the run at most {:.2}%, `K_max` hit in at most {:.0}% of the steps. `degraded`: \
          finite but over one of those bounds. `diverged`: NaN/Inf, a blown-up outer \
          iteration (the safeguard), or a speed above {} times the scene's characteristic \
-         speed. `failed`: the solver could not run.\n",
+         speed. `failed`: the solver could not run. `incomplete`: interrupted before its last \
+         step without a blow-up, not judged.\n",
         100.0 * b.max_density_error,
         100.0 * b.max_kmax_share,
         b.blow_up_factor
     );
+    let _ = match report.max_correction {
+        Some(bound) => writeln!(
+            s,
+            "Every run bounds a particle's correction per step to {bound} d \
+             (`--max-correction`, docs/design.md eq. 2.17a).\n"
+        ),
+        None => writeln!(s, "No correction bound (the paper's method).\n"),
+    };
     let _ = writeln!(s, "| case | particles | steps | blow-up speed (m/s) |");
     let _ = writeln!(s, "|---|---:|---:|---:|");
     for c in &report.cases {
@@ -70,8 +79,40 @@ pub fn stability_markdown(report: &StabilityReport) -> String {
             );
         }
     }
+    if report.max_correction.is_some() {
+        bound_markdown(&mut s, report);
+    }
     grid_markdown(&mut s, report);
     s
+}
+
+/// How often the correction bound acted: the runs in which it held a particle at the end of
+/// some step.
+fn bound_markdown(s: &mut String, report: &StabilityReport) {
+    let _ = writeln!(s, "\n## Where the correction bound acted\n");
+    let acted: Vec<&StabilityResult> = report
+        .results
+        .iter()
+        .chain(&report.grid)
+        .filter(|r| r.figures.bounded_steps > 0)
+        .collect();
+    if acted.is_empty() {
+        let _ = writeln!(s, "In no step of any run.");
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "| case | formulation | solver | steps bounded | of | most particles held |"
+    );
+    let _ = writeln!(s, "|---|---|---|---:|---:|---:|");
+    for r in acted {
+        let f = &r.figures;
+        let _ = writeln!(
+            s,
+            "| {} | {} | `{}` | {} | {} | {} |",
+            r.case, r.formulation, r.solver, f.bounded_steps, f.steps, f.max_bounded
+        );
+    }
 }
 
 /// The accelerator grid's table: a row per spec, a verdict per formulation.

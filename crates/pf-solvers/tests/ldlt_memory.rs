@@ -1,0 +1,88 @@
+//! The `ldlt` memory budget against the memory a factorisation really holds: a counting
+//! global allocator records the peak of live bytes during `prepare` and one solve, and the
+//! need the budget test predicts (read from the refusal of a tiny budget) must cover it.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use pf_core::system::SystemBuffers;
+use pf_core::{GlobalSystem, PrepareContext, SolveError, Vec3};
+use pf_scenes::World;
+use pf_solvers::from_spec;
+
+/// The system allocator, counting the live bytes and their peak.
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded to `System` unchanged; only the counters are added.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: the caller's contract is passed on to `System`.
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(live, Ordering::Relaxed);
+        }
+        p
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: the caller's contract is passed on to `System`.
+        unsafe { System.dealloc(ptr, layout) };
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+#[test]
+fn the_ldlt_budget_covers_the_memory_a_factorisation_holds() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenes/dam_break_small.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text.replace(
+        "\"formulation\": \"selection\"",
+        "\"formulation\": \"centered\"",
+    );
+    let scene = pf_scenes::parse(&text, "dam_break_small.json").unwrap();
+    let mut sim = World::build(&scene).unwrap().into_stepper().unwrap();
+    let mut solver = from_spec("ldlt").unwrap();
+    sim.step(&mut solver).unwrap();
+    let s = sim.scheme();
+    let system = GlobalSystem::new(
+        s.formulation,
+        0.002 * 0.002 * s.stiffness,
+        s.particle_mass(),
+        sim.neighbours(),
+        sim.boundary().psi(),
+        SystemBuffers::default(),
+    );
+    let at = sim.fluid().positions();
+    let context = PrepareContext::new(&system, at, at);
+    let b = vec![Vec3::new(1e-3, -2e-3, 5e-4); system.dim()];
+    let mut x = vec![Vec3::zeros(); system.dim()];
+
+    let mut tiny = from_spec("ldlt:budget_mib=1e-6").unwrap();
+    let need = match tiny.backend_mut().prepare(&context) {
+        Err(SolveError::OverBudget { need_mib, .. }) => need_mib * 1048576.0,
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    drop(tiny);
+
+    let mut ldlt = from_spec("ldlt").unwrap();
+    let base = LIVE.load(Ordering::Relaxed);
+    PEAK.store(base, Ordering::Relaxed);
+    ldlt.backend_mut().prepare(&context).unwrap();
+    ldlt.backend_mut().solve(&system, &b, &mut x).unwrap();
+    let peak = (PEAK.load(Ordering::Relaxed) - base) as f64;
+    let held = (LIVE.load(Ordering::Relaxed) - base) as f64;
+    assert!(
+        need >= peak && need <= 3.0 * peak,
+        "predicted {need:.0} bytes; held after the solve {held:.0}, peak {peak:.0}"
+    );
+    eprintln!("predicted {need:.0} bytes; held {held:.0}; peak {peak:.0}");
+}
