@@ -137,6 +137,14 @@ impl Scheme {
     pub fn validate(&self) -> Result<(), SetupError> {
         positive("particle_radius", self.particle_radius)?;
         positive("rest_density", self.rest_density)?;
+        if !(self.support().is_finite() && self.particle_mass().is_finite()) {
+            let r = self.particle_radius;
+            return Err(out_of_range(
+                "particle_radius",
+                r,
+                "small enough for a finite support and mass",
+            ));
+        }
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(out_of_range("gravity", self.gravity.as_slice(), FINITE));
         }

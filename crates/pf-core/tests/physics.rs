@@ -198,6 +198,10 @@ fn hand_built_schemes_out_of_range_are_errors_not_panics() {
     zero_stiffness.stiffness = 0.0;
     let mut nan_radius = base.clone();
     nan_radius.particle_radius = f64::NAN;
+    let mut huge_radius = base.clone();
+    huge_radius.particle_radius = 1e308;
+    let mut bad_bound = base.clone();
+    bad_bound.max_correction = Some(0.0);
     let mut no_passes = base.clone();
     no_passes.stop.max_iterations = 0;
     let mut inverted_cfl = base.clone();
@@ -209,6 +213,8 @@ fn hand_built_schemes_out_of_range_are_errors_not_panics() {
     let cases = [
         (zero_stiffness, "stiffness"),
         (nan_radius, "particle_radius"),
+        (huge_radius, "particle_radius"),
+        (bad_bound, "max_correction"),
         (no_passes, "stop.max_iterations"),
         (inverted_cfl, "time_step.min"),
     ];

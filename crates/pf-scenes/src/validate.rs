@@ -74,6 +74,15 @@ fn valid_box(field: &str, b: &BoxSpec) -> Result<(), Invalid> {
 pub fn validate(scene: &Scene) -> Result<(), Invalid> {
     positive("particle_radius", scene.particle_radius)?;
     positive("rest_density", scene.rest_density)?;
+    let (r, rho0) = (scene.particle_radius, scene.rest_density);
+    if !((4.0 * r).is_finite() && (rho0 * 0.8 * (2.0 * r).powi(3)).is_finite()) {
+        return fail(
+            "particle_radius",
+            format!(
+                "{r:e} m with rest_density {rho0}: the support 4r or the particle mass is not finite"
+            ),
+        );
+    }
     finite3("gravity", &scene.gravity)?;
     positive("stiffness", scene.stiffness)?;
     non_negative("viscosity", scene.viscosity)?;

@@ -153,6 +153,9 @@ fn bad_values_name_their_field() {
         assert_eq!(e.field(), Some(field), "{e}");
         assert!(e.to_string().starts_with("test.json: field"), "{e}");
     }
+    // Found by the long fuzz run: a radius whose support 4r overflows to infinity.
+    let huge = VALID.replace("\"particle_radius\": 0.025", "\"particle_radius\": 1e308");
+    assert_eq!(error_of(&huge).field(), Some("particle_radius"));
     let empty = VALID.replace(r#"{ "min": [0, 0, 0], "max": [0.5, 0.5, 0.5] }"#, "");
     assert_eq!(error_of(&empty).field(), Some("fluid_blocks"));
     let both = VALID.replace(
