@@ -6,7 +6,9 @@
 #   sweeps   coarse rho sweeps (0.77-0.98, step 0.03) per paper scene -> results/accelerators/rho_<scene>/
 #   table    Table 1's 80 steps, the four paper scenes, 3,3,1,1 trials -> results/accelerators/table/
 #   whole    2 s of the 30k and 88k dam breaks                        -> results/accelerators/whole/
-#   centered the 30k dam break in the centered formulation, ldlt and cg under each accelerator
+#   centered the 30k dam break in the centered formulation: one Jacobi sweep and Jacobi-
+#            preconditioned CG under each accelerator (an ldlt step costs ~4 s at 30k;
+#            the reference is jacobi-1 at tau/100, not ldlt, for the same reason)
 #   params   sweeps of Anderson's m and the adaptive gate on the 88k dam break
 # (default: all, in that order). BEST="r30 r88 r128 r298" passes the best fixed rho per scene
 # to `table` and `whole` (default: read from the sweeps' sweep.json). STOP_ON=residual runs
@@ -57,8 +59,8 @@ for stage in $stages; do
     done ;;
   centered)
     $bin compare bench-scenes/dam_break_30k.json --formulation centered \
-      --solvers "ldlt,ldlt+chebyshev,ldlt+chebyshev:rho=adaptive,ldlt+anderson,jacobi-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson" \
-      --tau 1e-3 --steps 80 --repeat 1 --threads 2 --stop-on "$stop_on" --out "$runs/centered" --resume --quiet ;;
+      --solvers "jacobi-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson,cg:precond=jacobi,cg:precond=jacobi+chebyshev:rho=adaptive,cg:precond=jacobi+anderson" \
+      --reference jacobi-1 --tau 1e-3 --steps 80 --repeat 1 --threads 2 --stop-on "$stop_on" --out "$runs/centered" --resume --quiet ;;
   params)
     $bin sweep-rho bench-scenes/dam_break_88k.json --solver jacobi-1+anderson --param m \
       --values 1:10:1 --steps 80 --threads 2 --out "$out/anderson_m" --force --quiet
