@@ -51,7 +51,8 @@ pub struct StepRecord {
     pub failed_iteration: Option<usize>,
     /// The accelerator's spectral-radius estimate in this step (none without accelerator).
     pub rho: Option<f64>,
-    /// The last outer iteration's `max_j |X_j(k+1) - X_j(k)| / d` (compare with tau).
+    /// The last outer iteration's stop-rule quantity over `d` (docs/design.md eq. 5.1a or 5.1b;
+    /// by default `max_j |X_j(k+1) - X_j(k)| / d`; compare with tau).
     pub stop_residual: f64,
     /// How the step ended.
     pub status: StepStatus,

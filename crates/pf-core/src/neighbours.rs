@@ -145,6 +145,18 @@ struct ChunkRows {
     boundary: Vec<u32>,
 }
 
+impl ChunkRows {
+    /// The fluid rows: counts and indices.
+    fn fluid_rows(&self) -> (&Vec<u32>, &Vec<u32>) {
+        (&self.fluid_counts, &self.fluid)
+    }
+
+    /// The boundary rows: counts and indices.
+    fn boundary_rows(&self) -> (&Vec<u32>, &Vec<u32>) {
+        (&self.boundary_counts, &self.boundary)
+    }
+}
+
 /// Up to 27 slot ranges of the cells around a point, ascending, adjacent ones merged.
 #[derive(Clone, Copy)]
 struct Runs {
@@ -328,16 +340,15 @@ impl NeighbourSearch {
                 ));
             }
         });
-        let joined = concatenate(&chunks, |r| (&r.fluid_counts, &r.fluid), &mut out.fluid)
-            .and_then(|()| {
-                concatenate(
-                    &chunks,
-                    |r| (&r.boundary_counts, &r.boundary),
-                    &mut out.boundary,
-                )
-            });
+        let (fluid_rows, boundary_rows) = (ChunkRows::fluid_rows, ChunkRows::boundary_rows);
+        // Both checked before either list is written, so a refusal leaves `out` as it was.
+        let fits = checked_pairs(&chunks, fluid_rows).and(checked_pairs(&chunks, boundary_rows));
+        if fits.is_ok() {
+            concatenate(&chunks, fluid_rows, &mut out.fluid);
+            concatenate(&chunks, boundary_rows, &mut out.boundary);
+        }
         self.chunks = chunks;
-        joined?;
+        fits?;
         out.compute_mirror(&mut self.cursor);
         Ok(())
     }
@@ -369,13 +380,12 @@ fn push_within(
     (end - before) as u32
 }
 
-/// Joins the rows of the chunks (counts and indices, picked by `rows`) into `out`, copying
-/// the indices in parallel; refuses more pairs than u32 offsets index.
-fn concatenate(
+/// The pairs of the chunks' rows (picked by `rows`), refused when u32 offsets cannot index
+/// them.
+fn checked_pairs(
     chunks: &[ChunkRows],
-    rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>) + Sync,
-    out: &mut Csr,
-) -> Result<(), TooManyPairs> {
+    rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>),
+) -> Result<u64, TooManyPairs> {
     let pairs: u64 = chunks
         .iter()
         .flat_map(|c| rows(c).0.iter())
@@ -387,6 +397,16 @@ fn concatenate(
             limit: u64::from(u32::MAX),
         });
     }
+    Ok(pairs)
+}
+
+/// Joins the rows of the chunks (counts and indices, picked by `rows`) into `out`, copying
+/// the indices in parallel; the pairs must fit u32 offsets ([`checked_pairs`]).
+fn concatenate(
+    chunks: &[ChunkRows],
+    rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>) + Sync,
+    out: &mut Csr,
+) {
     out.offsets.clear();
     out.offsets.push(0);
     for chunk in chunks {
@@ -407,7 +427,6 @@ fn concatenate(
     parts
         .into_par_iter()
         .for_each(|(part, src)| part.copy_from_slice(src));
-    Ok(())
 }
 
 /// Sorts `fluid` and `boundary` into a search over `domain` with radius `radius` and finds
@@ -540,8 +559,7 @@ mod tests {
             ..ChunkRows::default()
         };
         let chunks = [rows(vec![u32::MAX - 1]), rows(vec![1, 1])];
-        let mut out = Csr::default();
-        let refused = concatenate(&chunks, |r| (&r.fluid_counts, &r.fluid), &mut out);
+        let refused = checked_pairs(&chunks, |r| (&r.fluid_counts, &r.fluid));
         assert_eq!(
             refused,
             Err(TooManyPairs {

@@ -32,8 +32,16 @@ use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
 pub const GROWTH_LIMIT: usize = 5;
 
 /// The room a grown neighbour grid leaves on every side, as a share of the size of what it
-/// must hold (docs/design.md §2.6).
+/// must hold along that axis (docs/design.md §2.6).
 pub const GRID_HEADROOM: f64 = 0.25;
+
+/// The most cells per particle a grown neighbour grid may have, beyond
+/// [`GRID_CELLS_FLOOR`] (docs/design.md §2.6).
+pub const GRID_CELLS_PER_PARTICLE: usize = 64;
+
+/// A grown neighbour grid may always have this many cells (about 20 MB, a millisecond of
+/// sorting per step), whatever the particle count.
+pub const GRID_CELLS_FLOOR: usize = 1 << 20;
 
 /// The common stop rule of the outer iterations (docs/design.md §5.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -418,8 +426,9 @@ impl Stepper {
         })
     }
 
-    /// The same simulation with solid obstacles: fluid particles inside one count as escaped
-    /// (their boundary particles must be part of the boundary given to [`Stepper::new`]).
+    /// The same simulation with solid obstacles: fluid particles a step carries inside one are
+    /// put back out with `walls: collide` and count as escaped otherwise (their boundary
+    /// particles must be part of the boundary given to [`Stepper::new`]).
     pub fn with_obstacles(mut self, obstacles: Vec<Arc<dyn Region>>) -> Self {
         self.obstacles = obstacles;
         self
@@ -635,9 +644,10 @@ impl Stepper {
     /// §2.6: a scene without a container, or fluid the walls let pass), to the union with
     /// the fluid's box plus `GRID_HEADROOM` of its size on every side, so that a spreading
     /// fluid does not rebuild it every step; the boundary is sorted into the new grid. A
-    /// grid that would exceed [`crate::neighbours::MAX_GRID_CELLS`] is not built: the old
-    /// one stays, and the points outside it are clamped into its border cells (correct,
-    /// only slower).
+    /// grid of more than [`GRID_CELLS_PER_PARTICLE`] cells per particle (above
+    /// [`GRID_CELLS_FLOOR`]) or than
+    /// [`crate::neighbours::MAX_GRID_CELLS`]) is not built: the old one stays, and the
+    /// points outside it are clamped into its border cells (correct, slower for them).
     fn fit_grid(&mut self) {
         let Some(fluid) = Aabb::around(&self.work.positions) else {
             return;
@@ -647,9 +657,16 @@ impl Stepper {
             return;
         }
         let united = domain.union(&fluid);
-        let room = (united.max - united.min).max() * GRID_HEADROOM;
-        let Ok(mut search) = NeighbourSearch::new(&united.expanded(room), self.scheme.support())
-        else {
+        let room = (united.max - united.min) * GRID_HEADROOM;
+        let grown = Aabb::new(united.min - room, united.max + room);
+        // A few strays must not buy a grid far larger than the particles need: beyond
+        // GRID_CELLS_PER_PARTICLE cells per particle (and the floor) they stay clamped.
+        let particles = self.fluid.len() + self.boundary.x.len();
+        let cells = crate::grid::GridGeometry::cells_needed(&grown, self.scheme.support());
+        if cells > (GRID_CELLS_PER_PARTICLE * particles).max(GRID_CELLS_FLOOR) as f64 {
+            return;
+        }
+        let Ok(mut search) = NeighbourSearch::new(&grown, self.scheme.support()) else {
             return;
         };
         let order = search.sort_boundary(&self.boundary.x).to_vec();
@@ -680,9 +697,9 @@ impl Stepper {
         }
     }
 
-    /// `v = D / h`, `x = x + D`, the container's walls (docs/design.md §2.9), then XSPH
-    /// viscosity; returns the mean and max density error, the max speed, the number of
-    /// escaped particles and of those the walls put back.
+    /// `v = D / h`, `x = x + D`, the container's walls and the obstacles (docs/design.md
+    /// §2.9), then XSPH viscosity; returns the mean and max density error, the max speed,
+    /// the number of escaped particles and of those the walls or obstacles put back.
     fn finish(&mut self, h: f64) -> EndOfStep {
         let w = &mut self.work;
         let fluid = &mut self.fluid;
@@ -694,14 +711,13 @@ impl Stepper {
                 *v = d / h;
                 *x += d;
             });
+        let holders = walls::Holders {
+            container: self.scheme.container.as_ref(),
+            obstacles: &self.obstacles,
+            clearance: walls::OBSTACLE_CLEARANCE * self.scheme.spacing(),
+        };
         let wall_contacts = match self.scheme.walls {
-            Walls::Collide => {
-                let clearance = walls::OBSTACLE_CLEARANCE * self.scheme.spacing();
-                let obstacles =
-                    walls::push_out(&self.obstacles, clearance, &mut fluid.x, &mut fluid.v);
-                let container = self.scheme.container.as_ref();
-                obstacles + container.map_or(0, |b| walls::collide(b, &mut fluid.x, &mut fluid.v))
-            }
+            Walls::Collide => holders.hold(&mut fluid.x, &mut fluid.v),
             Walls::Pass => 0,
         };
         let mass = self.scheme.particle_mass();
@@ -868,7 +884,7 @@ impl OuterIteration<'_> {
             .max_correction
             .map(|b| b * self.scheme.spacing());
         let mut bounded = bound.map_or(0, |b| bound_corrections(&w.target, &mut w.next, b));
-        let residual = self.scheme.stop.measure == StopMeasure::Residual;
+        let residual = self.scheme.stop.measure == StopMeasure::Residual && tolerance > 0.0;
         let plain = (residual && accelerator.is_some())
             .then(|| max_and_finite(n, |j| (w.next[j] - w.current[j]).norm()));
         let settled = plain.is_some_and(|(r, finite)| finite && r < tolerance);

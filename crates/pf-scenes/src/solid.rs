@@ -218,18 +218,29 @@ impl Region for Obstacle {
         self.inside(p)
     }
 
-    /// The closest surface point of the parts that contain `p` (of every part if none does).
+    /// The closest point of the union's surface: of every part's closest point, the nearest
+    /// that no other part contains (overlapping parts, as the statue's, hide some of each
+    /// other's surface); the nearest of all if every one is hidden.
     fn closest_surface_point(&self, p: &Vec3) -> Vec3 {
-        let containing: Vec<&Solid> = self.parts.iter().filter(|s| s.inside(p)).collect();
-        let parts = if containing.is_empty() {
-            self.parts.iter().collect()
-        } else {
-            containing
+        let distance = |q: &Vec3| (q - p).norm_squared();
+        let nearest = |a: Vec3, b: Vec3| if distance(&b) < distance(&a) { b } else { a };
+        let candidates = || {
+            self.parts
+                .iter()
+                .enumerate()
+                .map(|(k, s)| (k, s.closest_point(p)))
         };
-        parts
-            .into_iter()
-            .map(|s| s.closest_point(p))
-            .min_by(|q, r| (q - p).norm_squared().total_cmp(&(r - p).norm_squared()))
+        let exposed = candidates()
+            .filter(|(k, q)| {
+                self.parts
+                    .iter()
+                    .enumerate()
+                    .all(|(j, s)| j == *k || !s.inside(q))
+            })
+            .map(|(_, q)| q)
+            .reduce(nearest);
+        exposed
+            .or_else(|| candidates().map(|(_, q)| q).reduce(nearest))
             .unwrap_or(*p)
     }
 }

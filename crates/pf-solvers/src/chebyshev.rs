@@ -286,7 +286,7 @@ impl Chebyshev {
                 self.rho = a.overshoot();
             }
         }
-        if !self.accelerating(k, displacement, residual) || self.off {
+        if self.off || !self.accelerating(k, displacement, residual) {
             self.omega = 1.0;
             return restarted;
         }
@@ -341,7 +341,9 @@ impl Accelerator for Chebyshev {
         let n = next.len();
         let (displacement, _) = max_and_finite(n, |j| (next[j] - current[j]).norm());
         // The rho estimates (auto and adaptive) use 2-norms (docs/design.md eq. 5.5).
-        let estimates = self.adaptive.is_some() || self.params.rho == Rho::Auto;
+        let auto =
+            self.params.rho == Rho::Auto && (k + 1 == self.params.delay || k == self.params.delay);
+        let estimates = self.adaptive.is_some() || auto;
         let residual = estimates.then(|| distance(next, current));
         let restarted = self.advance(k, displacement, residual);
         let (omega, gamma) = (self.omega, self.params.gamma);

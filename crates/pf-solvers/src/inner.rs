@@ -58,10 +58,12 @@ impl InnerStop {
     }
 
     /// The relative residual reported: the largest column's `|r_c| / |b_c|` (`|r_c|` itself
-    /// where `b_c` is zero).
+    /// where `b_c` is zero); NaN when any column's is.
     pub fn relative(r: &Vec3, b: &Vec3) -> f64 {
-        (0..3)
-            .map(|c| if b[c] > 0.0 { r[c] / b[c] } else { r[c] })
-            .fold(0.0, f64::max)
+        let ratios = Vec3::from_fn(|c, _| if b[c] > 0.0 { r[c] / b[c] } else { r[c] });
+        if ratios.iter().any(|v| v.is_nan()) {
+            return f64::NAN;
+        }
+        ratios.max()
     }
 }
