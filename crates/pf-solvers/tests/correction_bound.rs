@@ -2,24 +2,18 @@
 //! its inertial target, so a step's correction gives at most `b d / h` of speed; it never
 //! acts in a calm step, where the run is bit for bit the unbounded one.
 
-use std::path::Path;
-
 use pf_scenes::{Scene, World};
 use pf_solvers::from_spec;
 
-fn scene(name: &str) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../bench-scenes")
-        .join(name);
-    pf_scenes::parse(&std::fs::read_to_string(&path).unwrap(), name).unwrap()
-}
+mod common;
+use common::{position_bits, scene};
 
 /// The over-dense block (about twice the rest density) without gravity: unbounded, its
 /// first step's correction is a velocity far above `b d / h`; bounded, no particle's
 /// velocity exceeds it (the inertial target is the start), and the count says so.
 #[test]
 fn the_bound_caps_the_speed_one_correction_gives() {
-    let mut sc = scene("stability/over_dense.json");
+    let mut sc = scene("stability/over_dense.json", "selection");
     sc.gravity = [0.0, 0.0, 0.0];
     let (b, d, h) = (0.05, 2.0 * sc.particle_radius, 0.002);
     let cap = b * d / h;
@@ -54,7 +48,7 @@ fn the_bound_caps_the_speed_one_correction_gives() {
 /// bits as without it.
 #[test]
 fn the_bound_leaves_a_calm_step_as_it_was() {
-    let plain = scene("dam_break_small.json");
+    let plain = scene("dam_break_small.json", "selection");
     let mut bounded = plain.clone();
     bounded.max_correction = Some(0.1);
     let run = |sc: &Scene| {
@@ -63,13 +57,7 @@ fn the_bound_leaves_a_calm_step_as_it_was() {
         let held: usize = (0..15)
             .map(|_| sim.step(&mut solver).unwrap().bounded_corrections)
             .sum();
-        let bits: Vec<u64> = sim
-            .fluid()
-            .positions_by_id()
-            .iter()
-            .flat_map(|p| p.iter().map(|c| c.to_bits()))
-            .collect();
-        (held, bits)
+        (held, position_bits(&sim))
     };
     let (a, b) = (run(&plain), run(&bounded));
     assert_eq!(b.0, 0, "the bound acted in a calm step");

@@ -3,13 +3,14 @@
 //! need the budget test predicts (read from the refusal of a tiny budget) must cover it.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use pf_core::system::SystemBuffers;
-use pf_core::{GlobalSystem, PrepareContext, SolveError, Vec3};
+use pf_core::{PrepareContext, SolveError, Vec3};
 use pf_scenes::World;
 use pf_solvers::from_spec;
+
+mod common;
+use common::{scene, system_of};
 
 /// The system allocator, counting the live bytes and their peak.
 struct Counting;
@@ -41,26 +42,11 @@ static ALLOCATOR: Counting = Counting;
 
 #[test]
 fn the_ldlt_budget_covers_the_memory_a_factorisation_holds() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench-scenes/dam_break_small.json");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let text = text.replace(
-        "\"formulation\": \"selection\"",
-        "\"formulation\": \"centered\"",
-    );
-    let scene = pf_scenes::parse(&text, "dam_break_small.json").unwrap();
+    let scene = scene("dam_break_small.json", "centered");
     let mut sim = World::build(&scene).unwrap().into_stepper().unwrap();
     let mut solver = from_spec("ldlt").unwrap();
     sim.step(&mut solver).unwrap();
-    let s = sim.scheme();
-    let system = GlobalSystem::new(
-        s.formulation,
-        0.002 * 0.002 * s.stiffness,
-        s.particle_mass(),
-        sim.neighbours(),
-        sim.boundary().psi(),
-        SystemBuffers::default(),
-    );
+    let system = system_of(&sim);
     let at = sim.fluid().positions();
     let context = PrepareContext::new(&system, at, at);
     let b = vec![Vec3::new(1e-3, -2e-3, 5e-4); system.dim()];

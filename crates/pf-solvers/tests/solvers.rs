@@ -2,9 +2,6 @@
 //! reference), Chebyshev on a linear model problem, inner-iteration counts, whole runs of
 //! every solver in both formulations, and a backend registered from outside the crate.
 
-use std::path::Path;
-
-use pf_core::system::SystemBuffers;
 use pf_core::{
     Accelerator, Fluid, Formulation, GlobalSolver, GlobalSystem, InnerStats, PrepareContext,
     PrepareStats, SolveError, Stepper, Vec3,
@@ -14,17 +11,8 @@ use pf_solvers::chebyshev::{Chebyshev, ChebyshevParams, Schedule};
 use pf_solvers::spec::{Bound, Interval, Part};
 use pf_solvers::{BackendEntry, Param, Range, Registry, SpecError, from_spec};
 
-fn scene(name: &str, formulation: &str) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../bench-scenes")
-        .join(name);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let text = text.replace(
-        "\"formulation\": \"selection\"",
-        &format!("\"formulation\": \"{formulation}\""),
-    );
-    pf_scenes::parse(&text, name).unwrap()
-}
+mod common;
+use common::{position_bits, prepared, scene, system_of};
 
 /// A simulation advanced by `steps` steps with `spec`.
 fn advanced(scene: &Scene, spec: &str, steps: usize) -> Stepper {
@@ -42,25 +30,10 @@ fn rhs(n: usize) -> Vec<Vec3> {
     (0..n).map(|_| rng.signed_vec() * 0.5).collect()
 }
 
-fn system_of(sim: &Stepper) -> GlobalSystem<'_> {
-    let s = sim.scheme();
-    let h = 0.002;
-    GlobalSystem::new(
-        s.formulation,
-        h * h * s.stiffness,
-        s.particle_mass(),
-        sim.neighbours(),
-        sim.boundary().psi(),
-        SystemBuffers::default(),
-    )
-}
-
 /// Solves `system` for `b` with `spec`'s backend, prepared with `positions` as both the
 /// start and the inertial target.
 fn solve(spec: &str, system: &GlobalSystem, positions: &[Vec3], b: &[Vec3]) -> (Vec<Vec3>, usize) {
-    let mut solver = from_spec(spec).unwrap();
-    let context = PrepareContext::new(system, positions, positions);
-    solver.backend_mut().prepare(&context).unwrap();
+    let mut solver = prepared(spec, system, positions);
     let mut x = vec![Vec3::zeros(); b.len()];
     let stats = solver.backend_mut().solve(system, b, &mut x).unwrap();
     (x, stats.iterations)
@@ -609,14 +582,6 @@ fn a_value_outside_the_declared_range_is_a_bad_value() {
     assert!(registry.build("damped-jacobi:omega=1").is_ok());
 }
 
-/// The bits of every fluid position, by particle id.
-fn position_bits(sim: &Stepper) -> Vec<u64> {
-    let x = sim.fluid().positions_by_id();
-    x.iter()
-        .flat_map(|p| p.iter().map(|c| c.to_bits()))
-        .collect()
-}
-
 /// `chebyshev:rho=adaptive` runs a step it does not accelerate (no rho in its record)
 /// exactly as `jacobi-1` does: from the same state, the same bits.
 #[test]
@@ -762,9 +727,7 @@ fn the_inner_stop_rule_resolves_a_small_column() {
         "cg:precond=jacobi,tol=1e-6",
         "jacobi:tol=1e-6,max_iterations=100000",
     ] {
-        let mut solver = from_spec(spec).unwrap();
-        let context = PrepareContext::new(&system, at, at);
-        solver.backend_mut().prepare(&context).unwrap();
+        let mut solver = prepared(spec, &system, at);
         let mut x = start.clone();
         let stats = solver.backend_mut().solve(&system, &b, &mut x).unwrap();
         let mut r = vec![Vec3::zeros(); b.len()];
@@ -791,9 +754,7 @@ fn cg_reports_a_breakdown() {
     let mut b = rhs(system.dim());
     b[7].y = f64::NAN;
     for spec in ["cg", "cg-1", "cg:precond=jacobi"] {
-        let mut solver = from_spec(spec).unwrap();
-        let context = PrepareContext::new(&system, at, at);
-        solver.backend_mut().prepare(&context).unwrap();
+        let mut solver = prepared(spec, &system, at);
         let mut x = vec![Vec3::zeros(); b.len()];
         match solver.backend_mut().solve(&system, &b, &mut x) {
             Err(SolveError::Breakdown {

@@ -102,10 +102,7 @@ pub fn parse_positive(text: &str) -> Result<f64, String> {
 
 /// Parses a positive number of seconds.
 pub fn parse_seconds(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("'{text}' is not a positive number of seconds")),
-    }
+    parse_positive(text).map_err(|_| format!("'{text}' is not a positive number of seconds"))
 }
 
 /// Splits a comma-separated list of solver specs; a piece with `=` but no `:` or `+` is a
@@ -166,10 +163,7 @@ pub struct Taus(pub Vec<f64>);
 pub fn parse_taus(text: &str) -> Result<Taus, String> {
     let taus = text
         .split(',')
-        .map(|t| match t.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-            _ => Err(format!("'{t}' is not a positive number")),
-        })
+        .map(parse_positive)
         .collect::<Result<Vec<f64>, String>>()?;
     Ok(Taus(taus))
 }
