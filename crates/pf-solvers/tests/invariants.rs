@@ -34,16 +34,20 @@ fn sloshing() -> pf_scenes::Scene {
     pf_scenes::parse(text, "sloshing").unwrap()
 }
 
-/// Over 0.5 s of sloshing, for every Table 1 backend, no step after the first gains energy
-/// beyond round-off (1e-8 of the start's): the implicit step with its projections only
-/// dissipates. The first step may gain some: the start lattice's wall layer is over-dense
-/// by the boundary's share of its density (2.4), and its projection pushes it off the walls
-/// (6.3e-2 J of 11.8 J here). The run loses about a fifth of its energy (measured 18.9% to
-/// 19.3%), printed per solver.
+/// Over 0.5 s of sloshing, for the default solver and every Table 1 solver but `cg-1`, no
+/// step after the first gains energy beyond round-off (1e-8 of the start's): the implicit
+/// step with its projections only dissipates. `cg-1` (one CG iteration per global solve)
+/// does not solve the global step, so its local/global pass is no descent and steps may
+/// gain energy (measured: 43 of 249 steps, at most 5.6e-4 of the start's); it is held only
+/// to losing energy over the run. The first step may gain some: the start lattice's wall
+/// layer is over-dense by the boundary's share of its density (2.4), and its projection
+/// pushes it off the walls (6.3e-2 J of 11.8 J here). The run loses about a fifth of its
+/// energy (measured 18.5% to 19.3%), printed per solver.
 #[test]
 fn sloshing_never_gains_energy_after_the_first_step() {
     let sc = sloshing();
-    for spec in ["diagonal", "jacobi-1", "chebyshev", "cg", "ldlt"] {
+    for spec in ["diagonal", "cg-1", "cg", "ldlt", "jacobi-1", "jacobi", "chebyshev"] {
+        let stepwise = spec != "cg-1";
         let mut sim = World::build(&sc).unwrap().into_stepper().unwrap();
         let mut solver: Solver = from_spec(spec).unwrap();
         let start = energy(&sim);
@@ -53,7 +57,7 @@ fn sloshing_never_gains_energy_after_the_first_step() {
             sim.step(&mut solver).unwrap();
             let now = energy(&sim);
             assert!(
-                now - before <= 1e-8 * start,
+                !stepwise || now - before <= 1e-8 * start,
                 "{spec}: step {} gained {:.3e} J",
                 sim.steps(),
                 now - before
