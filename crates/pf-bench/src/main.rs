@@ -12,7 +12,7 @@ use clap::{Parser, Subcommand};
 use pf_experiments::execute::interrupt::{catch_interrupt, interrupted};
 use pf_experiments::execute::runner::work;
 use pf_experiments::experiments::{
-    compare, convergence, perf, single_run, stability, sweep_rho, tune_rho, validate,
+    compare, convergence, diff, perf, single_run, stability, sweep_rho, tune_rho, validate,
 };
 use pf_experiments::media::snapshot;
 use pf_experiments::render::markdown;
@@ -52,6 +52,9 @@ enum Command {
         /// `validate`.
         dir: PathBuf,
     },
+    /// Two compare reports row by row: the timing ratio with its noise, a verdict, and what
+    /// changed besides the time; `--fail-above` for regression checks.
+    Diff(diff::DiffArgs),
     /// List the solvers, their parameters and defaults.
     Solvers,
     /// Render a PNG of a scene's start, or of a frame of a run directory written with --frames.
@@ -84,6 +87,28 @@ fn validated(args: &validate::ValidateArgs, registry: &Arc<Registry>) -> Result<
         done.dir.display()
     );
     Ok(())
+}
+
+/// `pfbench diff`: the table; 3 when `--fail-above` finds a row slower beyond its noise.
+fn diffed(args: &diff::DiffArgs) -> Result<ExitCode> {
+    let report = diff::diff(args)?;
+    print!("{}", markdown::diff::diff_markdown(&report));
+    let Some(share) = args.fail_above else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let slower: Vec<String> = report
+        .regressions(share)
+        .map(|r| format!("{} {} tau={:e} ({:.3}x)", r.scene, r.solver, r.tau, r.ratio))
+        .collect();
+    if slower.is_empty() {
+        return Ok(ExitCode::SUCCESS);
+    }
+    eprintln!(
+        "slower by more than {:.1}% beyond the noise: {}",
+        100.0 * share,
+        slower.join(", ")
+    );
+    Ok(ExitCode::from(3))
 }
 
 /// The exit code of a finished experiment: 130 after Ctrl-C.
@@ -148,6 +173,7 @@ fn dispatch(command: &Command) -> Result<ExitCode> {
             println!("wrote {}/perf.md, perf.csv, perf.json", done.dir.display());
         }
         Command::Validate(args) => validated(args, &registry)?,
+        Command::Diff(args) => return diffed(args),
         Command::Plot { dir } => {
             for file in replot(dir)? {
                 println!("wrote {}", file.display());

@@ -452,6 +452,54 @@ fn compare_writes_tables_runs_and_plots_that_agree() {
     assert_plots(&out, &stems);
 
     assert_replot_draws_the_same_files(&out, &stems);
+    assert_diff_matches_rows_and_flags_regressions(&out, dir.path());
+}
+
+/// `pfbench diff` of a report against itself: every row the same within noise (its ratio's
+/// interval holds 1), exit 0 even with `--fail-above 0`. Against a copy whose first run took
+/// ten times as long in every trial: that row is slower, a regression beyond 50% (exit 3,
+/// the row named), but not beyond 2000%.
+fn assert_diff_matches_rows_and_flags_regressions(out: &Path, tmp: &Path) {
+    let table = out.to_str().unwrap();
+    let o = pfbench(&["diff", table, table, "--fail-above", "0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert_eq!(text.matches("same within noise").count(), 4, "{text}");
+    assert!(
+        text.contains("| dam_break_small | `jacobi-1` | 1e-2 |"),
+        "{text}"
+    );
+    assert!(!text.contains("Only in"), "{text}");
+
+    let mut report = json(&out.join("table.json"));
+    let run = &report["scenes"][0]["runs"][0];
+    let (solver, tau) = (
+        run["solver"]["spec"].as_str().unwrap().to_string(),
+        run["tau"].as_f64().unwrap(),
+    );
+    let spread = &mut report["scenes"][0]["runs"][0]["timing"]["mean_ms_per_step"];
+    for key in ["median", "min", "max", "ci_low", "ci_high"] {
+        spread[key] = (10.0 * spread[key].as_f64().unwrap()).into();
+    }
+    let slowed = tmp.join("slowed.json");
+    std::fs::write(&slowed, serde_json::to_string(&report).unwrap()).unwrap();
+    let slowed = slowed.to_str().unwrap();
+    let o = pfbench(&["diff", table, slowed, "--fail-above", "0.5"]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    let cell = format!("`{solver}` | {tau:e} |");
+    let first = text.lines().find(|l| l.contains(&cell)).unwrap();
+    assert!(
+        first.contains("| 10.000 [") && first.contains("| slower |"),
+        "{first}"
+    );
+    let named = format!("dam_break_small {solver} tau={tau:e}");
+    assert!(stderr(&o).contains(&named), "{}", stderr(&o));
+    let o = pfbench(&["diff", table, slowed, "--fail-above", "20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = pfbench(&["diff", table, "/nonexistent"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("/nonexistent"), "{}", stderr(&o));
 }
 
 /// `--param` sweeps another parameter of the solver's last part: Anderson's history here,
@@ -1055,9 +1103,8 @@ fn validate_reads_the_gauges_against_the_record_at_each_radius() {
     let out = dir.path().join("validate");
     let o = pfbench(&[
         "validate",
+        // No --record: the record beside the scene is the default, wherever the run starts.
         &scene("validation/spheric_test2.json"),
-        "--record",
-        &scene("validation/spheric_test2_kleefsman2005_exp.csv"),
         "--solvers",
         "diagonal",
         "--radii",
@@ -1072,6 +1119,11 @@ fn validate_reads_the_gauges_against_the_record_at_each_radius() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let report = json(&out.join("validate.json"));
+    let record = report["record"].as_str().unwrap();
+    assert!(
+        record.ends_with("validation/spheric_test2_kleefsman2005_exp.csv"),
+        "{record}"
+    );
     let samples = report["sample_times"].as_array().unwrap().len();
     assert_eq!(samples, 6, "every 0.01 s of 0.05 s");
     let gauges = report["gauges"].as_array().unwrap();

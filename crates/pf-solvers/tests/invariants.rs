@@ -46,7 +46,15 @@ fn sloshing() -> pf_scenes::Scene {
 #[test]
 fn sloshing_never_gains_energy_after_the_first_step() {
     let sc = sloshing();
-    for spec in ["diagonal", "cg-1", "cg", "ldlt", "jacobi-1", "jacobi", "chebyshev"] {
+    for spec in [
+        "diagonal",
+        "cg-1",
+        "cg",
+        "ldlt",
+        "jacobi-1",
+        "jacobi",
+        "chebyshev",
+    ] {
         let stepwise = spec != "cg-1";
         let mut sim = World::build(&sc).unwrap().into_stepper().unwrap();
         let mut solver: Solver = from_spec(spec).unwrap();

@@ -1,11 +1,12 @@
 //! The experiments (docs/design.md §7): each builds a plan of cases from its arguments, runs
 //! it with the runner and collects the case results into its report, which `render`
-//! publishes.
+//! publishes; `diff` reads two reports back and matches them.
 
 pub mod blow_up;
 pub mod compare;
 pub mod convergence;
 pub mod defaults;
+pub mod diff;
 pub mod gauge_metrics;
 pub mod options;
 pub mod perf;

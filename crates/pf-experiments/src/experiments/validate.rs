@@ -33,12 +33,10 @@ pub struct ValidateArgs {
     /// The scene file of SPHERIC test 2.
     #[arg(default_value = "bench-scenes/validation/spheric_test2.json")]
     pub scene: PathBuf,
-    /// The experiment's record (CSV: `t_s` and one column per gauge).
-    #[arg(
-        long,
-        default_value = "bench-scenes/validation/spheric_test2_kleefsman2005_exp.csv"
-    )]
-    pub record: PathBuf,
+    /// The experiment's record (CSV: `t_s` and one column per gauge); default:
+    /// `spheric_test2_kleefsman2005_exp.csv` in the scene's folder.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
     /// Solver specs, comma-separated.
     #[arg(long, default_value = "diagonal,chebyshev")]
     pub solvers: String,
@@ -59,6 +57,16 @@ pub struct ValidateOutcome {
     pub report: ValidationReport,
     /// The result directory.
     pub dir: PathBuf,
+}
+
+/// The record's file name beside the scene, the default of `--record`.
+const RECORD_FILE: &str = "spheric_test2_kleefsman2005_exp.csv";
+
+/// `--record`, or the record beside the scene file.
+fn record_path(args: &ValidateArgs) -> PathBuf {
+    args.record
+        .clone()
+        .unwrap_or_else(|| args.scene.with_file_name(RECORD_FILE))
 }
 
 /// The spacing of the report's height series, the charts' resolution (s).
@@ -116,7 +124,8 @@ fn plan(
 
 /// Runs `pfbench validate`.
 pub fn validate(args: &ValidateArgs, registry: &Arc<Registry>) -> Result<ValidateOutcome> {
-    let record = read_record(&args.record)?;
+    let record_file = record_path(args);
+    let record = read_record(&record_file)?;
     let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
     let solvers = split_specs(&args.solvers);
     check_specs(registry, "--solvers", &solvers)?;
@@ -135,7 +144,7 @@ pub fn validate(args: &ValidateArgs, registry: &Arc<Registry>) -> Result<Validat
         schema_version: SCHEMA_VERSION,
         metadata: setup.metadata.clone(),
         scene: args.scene.display().to_string(),
-        record: args.record.display().to_string(),
+        record: record_file.display().to_string(),
         duration_s: args.duration,
         arrival_rise_m: ARRIVAL_RISE_M,
         sample_times: sample_times(args.duration),

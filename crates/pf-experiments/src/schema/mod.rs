@@ -4,6 +4,7 @@
 pub mod case;
 pub mod compare;
 pub mod convergence;
+pub mod diff;
 pub mod figures;
 pub mod metadata;
 pub mod perf;
