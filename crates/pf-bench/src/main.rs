@@ -17,6 +17,7 @@ use pf_experiments::experiments::{
 use pf_experiments::media::snapshot;
 use pf_experiments::render::markdown;
 use pf_experiments::render::replot::replot;
+use pf_experiments::render::report_page::write_reports;
 use pf_experiments::schema::status::RunStatus;
 use pf_solvers::Registry;
 
@@ -50,6 +51,12 @@ enum Command {
     Plot {
         /// A directory written by `compare`, `sweep-rho`, `convergence`, `stability` or
         /// `validate`.
+        dir: PathBuf,
+    },
+    /// Write the HTML page of a result directory from its JSON (or its README.md), or the
+    /// page of every result directory below DIR and DIR/index.html linking them.
+    Report {
+        /// A result directory, or a folder of them (e.g. results/).
         dir: PathBuf,
     },
     /// Two compare reports row by row: the timing ratio with its noise, a verdict, and what
@@ -174,6 +181,11 @@ fn dispatch(command: &Command) -> Result<ExitCode> {
         }
         Command::Validate(args) => validated(args, &registry)?,
         Command::Diff(args) => return diffed(args),
+        Command::Report { dir } => {
+            for page in write_reports(dir)? {
+                println!("wrote {}", page.display());
+            }
+        }
         Command::Plot { dir } => {
             for file in replot(dir)? {
                 println!("wrote {}", file.display());

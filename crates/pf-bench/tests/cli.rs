@@ -453,6 +453,51 @@ fn compare_writes_tables_runs_and_plots_that_agree() {
 
     assert_replot_draws_the_same_files(&out, &stems);
     assert_diff_matches_rows_and_flags_regressions(&out, dir.path());
+    assert_report_pages(&out, dir.path());
+}
+
+/// `pfbench report DIR` writes DIR/index.html: the metadata, every table row of table.md,
+/// each SVG chart inline and links to the data files, no script; for the folder above it,
+/// that page again and an index linking it.
+fn assert_report_pages(out: &Path, parent: &Path) {
+    let o = pfbench(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    let md = std::fs::read_to_string(out.join("table.md")).unwrap();
+    let md_rows = md
+        .lines()
+        .filter(|l| l.starts_with('|') && !l.starts_with("|---"))
+        .count();
+    let metadata_rows = 7;
+    assert_eq!(html.matches("<tr>").count(), md_rows + metadata_rows);
+    let svgs = std::fs::read_dir(out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "svg")
+        })
+        .count();
+    assert!(svgs > 0);
+    assert_eq!(html.matches("<figure id=\"plot-").count(), svgs);
+    assert_eq!(html.matches("<svg").count(), svgs);
+    for link in ["table.csv", "table.json", "table.md", "cases/"] {
+        assert!(html.contains(&format!("<a href=\"{link}\">")), "{link}");
+    }
+    assert!(!html.contains("<script"));
+
+    let o = pfbench(&["report", parent.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let index = std::fs::read_to_string(parent.join("index.html")).unwrap();
+    assert!(
+        index.contains("<a href=\"cmp/index.html\">compare: "),
+        "{index}"
+    );
+    let o = pfbench(&["report", out.join("cases").to_str().unwrap()]);
+    assert!(!o.status.success(), "a folder without reports is an error");
 }
 
 /// `pfbench diff` of a report against itself: every row the same within noise (its ratio's

@@ -1,6 +1,7 @@
 //! Markdown tables and printed text of every report, read from the schema only.
 
 pub mod compare;
+pub mod convergence;
 pub mod diff;
 pub mod numbers;
 pub mod perf;

@@ -4,31 +4,33 @@ use std::fmt::Write as _;
 
 use crate::schema::sweep::{SweepReport, TuneReport};
 
-/// The sweep's table, its best value and the `rho=auto` run.
+/// The sweep's table (Markdown), its best value and the `rho=auto` run.
 pub fn sweep_text(report: &SweepReport) -> String {
     let mut s = String::new();
     let name = &report.param;
-    let _ = writeln!(s, "{name:<8} ms/step  outer it./step  status");
+    let _ = writeln!(s, "| {name} | ms/step | outer it./step | status |");
+    let _ = writeln!(s, "|---:|---:|---:|---|");
     for p in &report.points {
         let _ = writeln!(
             s,
-            "{:<8.4} {:>7.2}  {:>14.2}  {}",
+            "| {:.4} | {:.2} | {:.2} | {} |",
             p.value,
             p.ms_per_step(),
             p.figures.outer_iterations_per_step,
             p.status.name()
         );
     }
+    s.push('\n');
     match &report.best {
         Some(b) => {
             let _ = writeln!(
                 s,
-                "best {name} = {:.4}: {:.2} ms per step, {:.2} outer iterations per step",
+                "best {name} = {:.4}: {:.2} ms per step, {:.2} outer iterations per step\n",
                 b.value, b.mean_ms_per_step, b.outer_iterations_per_step
             );
         }
         None => {
-            let _ = writeln!(s, "no run completed; no best {name}");
+            let _ = writeln!(s, "no run completed; no best {name}\n");
         }
     }
     if let Some(a) = &report.auto {
@@ -52,7 +54,7 @@ pub fn tune_text(report: &TuneReport) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: {} fluid particles; test step {}: ||e_K|| / ||e_K-1|| = {:.4}, rho_0 = {:.4}",
+        "{}: {} fluid particles; test step {}: ||e_K|| / ||e_K-1|| = {:.4}, rho_0 = {:.4}\n",
         report.scene_name,
         report.fluid_particles,
         report.probe_solver,
@@ -62,7 +64,7 @@ pub fn tune_text(report: &TuneReport) -> String {
     for p in &report.evaluations {
         let _ = writeln!(
             s,
-            "  rho = {:.4}: {:.2} ms/step, {:.2} outer it./step ({})",
+            "- rho = {:.4}: {:.2} ms/step, {:.2} outer it./step ({})",
             p.value,
             p.figures.mean_ms_per_step,
             p.figures.outer_iterations_per_step,
@@ -76,10 +78,10 @@ pub fn tune_text(report: &TuneReport) -> String {
     };
     match report.chosen_rho {
         Some(rho) => {
-            let _ = write!(s, "chosen rho = {rho:.4}");
+            let _ = write!(s, "\nchosen rho = {rho:.4}");
         }
         None => {
-            let _ = write!(s, "no evaluation completed; no rho chosen");
+            let _ = write!(s, "\nno evaluation completed; no rho chosen");
         }
     }
     let _ = writeln!(

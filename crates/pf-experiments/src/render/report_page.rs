@@ -1,0 +1,267 @@
+//! `pfbench report`: the `index.html` of a result directory, rebuilt from its JSON (any
+//! schema version) with its plots redrawn, and of a tree of them with a page linking each
+//! (docs/design.md §7.3). Nothing is rerun.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, bail};
+
+use super::chart::{Chart, write_chart};
+use super::html::{InlinePlot, Page, page_html};
+use super::markdown;
+use super::replot::charts_in;
+use crate::output::files::write_atomic;
+use crate::schema::compare::CompareReport;
+use crate::schema::convergence::ConvergenceReport;
+use crate::schema::metadata::Metadata;
+use crate::schema::perf::PerfReport;
+use crate::schema::read::read;
+use crate::schema::stability::StabilityReport;
+use crate::schema::sweep::{SweepReport, TuneReport};
+use crate::schema::validation::ValidationReport;
+
+/// The page's name in every result directory.
+pub const INDEX_HTML: &str = "index.html";
+
+/// The notes of a directory written before reports were JSON (and of `results/` itself).
+const README: &str = "README.md";
+
+/// The report files a result directory may hold, with the experiment that writes each.
+const REPORTS: [(&str, &str); 7] = [
+    ("table.json", "compare"),
+    ("sweep.json", "sweep-rho"),
+    ("convergence.json", "convergence"),
+    ("stability.json", "stability"),
+    ("validate.json", "validate"),
+    ("perf.json", "perf"),
+    ("tune.json", "tune-rho"),
+];
+
+/// The experiment whose report `dir` holds, if any.
+pub fn experiment_in(dir: &Path) -> Option<&'static str> {
+    REPORTS
+        .iter()
+        .find(|(file, _)| dir.join(file).is_file())
+        .map(|(_, experiment)| *experiment)
+}
+
+/// A report's metadata and Markdown.
+struct Content {
+    metadata: Metadata,
+    markdown: String,
+}
+
+/// Reads the report of `experiment` in `dir`.
+fn content(dir: &Path, experiment: &str) -> Result<Content> {
+    let file = |name: &str| dir.join(name);
+    let (metadata, markdown) = match experiment {
+        "compare" => {
+            let r: CompareReport = read(&file("table.json"))?;
+            let md = markdown::compare::table_markdown(&r);
+            (r.metadata, md)
+        }
+        "sweep-rho" => {
+            let r: SweepReport = read(&file("sweep.json"))?;
+            let md = markdown::sweep::sweep_text(&r);
+            (r.metadata, md)
+        }
+        "convergence" => {
+            let r: ConvergenceReport = read(&file("convergence.json"))?;
+            let md = markdown::convergence::convergence_markdown(&r);
+            (r.metadata, md)
+        }
+        "stability" => {
+            let r: StabilityReport = read(&file("stability.json"))?;
+            let md = markdown::stability::stability_markdown(&r);
+            (r.metadata, md)
+        }
+        "validate" => {
+            let r: ValidationReport = read(&file("validate.json"))?;
+            let md = markdown::validation::validation_markdown(&r);
+            (r.metadata, md)
+        }
+        "perf" => {
+            let r: PerfReport = read(&file("perf.json"))?;
+            let md = markdown::perf::perf_markdown(&r);
+            (r.metadata, md)
+        }
+        _ => {
+            let r: TuneReport = read(&file("tune.json"))?;
+            let md = markdown::sweep::tune_text(&r);
+            (r.metadata, md)
+        }
+    };
+    Ok(Content { metadata, markdown })
+}
+
+/// The charts of the report in `dir`, redrawn, with their SVG text (none for perf and
+/// tune-rho, which draw none).
+fn plots(dir: &Path, experiment: &str) -> Result<Vec<InlinePlot>> {
+    let charts: Vec<Chart> = match experiment {
+        "perf" | "tune-rho" => Vec::new(),
+        _ => charts_in(dir)?,
+    };
+    charts
+        .iter()
+        .map(|chart| {
+            let [_, svg] = write_chart(dir, chart)?;
+            let text = std::fs::read_to_string(&svg)
+                .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", svg.display()))?;
+            Ok(InlinePlot {
+                stem: chart.stem.clone(),
+                svg: text,
+            })
+        })
+        .collect()
+}
+
+/// The files of `dir` the page links, sorted: its CSV, JSON and Markdown files and its
+/// folders (`cases/` and the like).
+fn data_files(dir: &Path) -> Result<Vec<String>> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir)?.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let path = entry.path();
+        let data = path
+            .extension()
+            .is_some_and(|e| e == "csv" || e == "json" || e == "md");
+        if path.is_file() && data {
+            files.push(name);
+        } else if path.is_dir() {
+            files.push(format!("{name}/"));
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// The PNG pictures of `dir`, sorted.
+fn pictures(dir: &Path) -> Result<Vec<String>> {
+    let mut found: Vec<String> = std::fs::read_dir(dir)?
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "png"))
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    found.sort();
+    Ok(found)
+}
+
+/// The page of a directory whose only report is its README.md (results written before
+/// reports were JSON): the README, its pictures and its files.
+fn notes_page(dir: &Path) -> Result<Page<'static>> {
+    let readme = dir.join(README);
+    let markdown = std::fs::read_to_string(&readme)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", readme.display()))?;
+    Ok(Page {
+        title: format!("notes: {}", dir.display()),
+        metadata: None,
+        markdown,
+        plots: Vec::new(),
+        pictures: pictures(dir)?,
+        files: data_files(dir)?,
+    })
+}
+
+/// Writes `dir/index.html` from the report in `dir` (or its README.md when it holds no
+/// report); returns its path and title.
+pub fn write_report_page(dir: &Path) -> Result<(PathBuf, String)> {
+    let path = dir.join(INDEX_HTML);
+    let Some(experiment) = experiment_in(dir) else {
+        if !dir.join(README).is_file() {
+            bail!(
+                "{}: no table.json, sweep.json, convergence.json, stability.json, validate.json, perf.json, tune.json or README.md (not a result directory)",
+                dir.display()
+            );
+        }
+        let page = notes_page(dir)?;
+        write_atomic(&path, page_html(&page).as_bytes())?;
+        return Ok((path, page.title));
+    };
+    let content = content(dir, experiment)?;
+    let page = Page {
+        title: format!("{experiment}: {}", dir.display()),
+        metadata: Some(&content.metadata),
+        markdown: content.markdown,
+        plots: plots(dir, experiment)?,
+        pictures: Vec::new(),
+        files: data_files(dir)?,
+    };
+    write_atomic(&path, page_html(&page).as_bytes())?;
+    Ok((path, page.title))
+}
+
+/// Whether `dir` gets a page: it holds a report or a README.md.
+pub fn is_result_dir(dir: &Path) -> bool {
+    experiment_in(dir).is_some() || dir.join(README).is_file()
+}
+
+/// Every result directory under `root` (itself included), depth first in name order; the
+/// per-case folders (`cases/`, `runs/`, `frames/`, `pictures/`) are not searched.
+pub fn result_dirs(root: &Path) -> Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    if is_result_dir(root) {
+        found.push(root.to_path_buf());
+    }
+    let mut children: Vec<PathBuf> = std::fs::read_dir(root)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", root.display()))?
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.is_dir())
+        .filter(|p| {
+            let name = p.file_name().unwrap_or_default().to_string_lossy();
+            !matches!(name.as_ref(), "cases" | "runs" | "frames" | "pictures")
+        })
+        .collect();
+    children.sort();
+    for child in children {
+        found.extend(result_dirs(&child)?);
+    }
+    Ok(found)
+}
+
+/// Writes the page of every result directory below `root` and `root/index.html`: the
+/// README.md of `root`, if any, then a link to each page; returns the pages written.
+pub fn write_report_tree(root: &Path) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let mut links = String::from("\n## Pages\n\n");
+    for dir in result_dirs(root)? {
+        if dir == root {
+            continue;
+        }
+        let (page, title) = write_report_page(&dir)?;
+        let link = page
+            .strip_prefix(root)
+            .unwrap_or(&page)
+            .display()
+            .to_string();
+        links.push_str(&format!("- [{title}]({link})\n"));
+        written.push(page);
+    }
+    if written.is_empty() {
+        bail!("{}: no result directory below it", root.display());
+    }
+    let readme = std::fs::read_to_string(root.join(README)).unwrap_or_default();
+    let page = Page {
+        title: format!("pfbench results: {}", root.display()),
+        metadata: None,
+        markdown: readme + &links,
+        plots: Vec::new(),
+        pictures: Vec::new(),
+        files: Vec::new(),
+    };
+    let path = root.join(INDEX_HTML);
+    write_atomic(&path, page_html(&page).as_bytes())?;
+    written.push(path);
+    Ok(written)
+}
+
+/// `pfbench report DIR`: the page of the report in DIR; else, when result directories lie
+/// below DIR, theirs and DIR's index; else the page of DIR's README.md.
+pub fn write_reports(dir: &Path) -> Result<Vec<PathBuf>> {
+    let below = result_dirs(dir)?.iter().any(|d| d != dir);
+    match experiment_in(dir).is_none() && below {
+        true => write_report_tree(dir),
+        false => Ok(vec![write_report_page(dir)?.0]),
+    }
+}
