@@ -45,6 +45,18 @@ pub fn experiment_in(dir: &Path) -> Option<&'static str> {
         .map(|(_, experiment)| *experiment)
 }
 
+/// The Markdown file an experiment writes beside its JSON, rewritten with the page so that
+/// the two say the same (none for the experiments that write none).
+fn markdown_file(experiment: &str) -> Option<&'static str> {
+    match experiment {
+        "compare" => Some("table.md"),
+        "stability" => Some("stability.md"),
+        "validate" => Some("validate.md"),
+        "perf" => Some("perf.md"),
+        _ => None,
+    }
+}
+
 /// A report's metadata and Markdown.
 struct Content {
     metadata: Metadata,
@@ -164,7 +176,7 @@ fn notes_page(dir: &Path) -> Result<Page<'static>> {
 }
 
 /// Writes `dir/index.html` from the report in `dir` (or its README.md when it holds no
-/// report); returns its path and title.
+/// report), with the report's Markdown file and charts redrawn; returns its path and title.
 pub fn write_report_page(dir: &Path) -> Result<(PathBuf, String)> {
     let path = dir.join(INDEX_HTML);
     let Some(experiment) = experiment_in(dir) else {
@@ -179,6 +191,9 @@ pub fn write_report_page(dir: &Path) -> Result<(PathBuf, String)> {
         return Ok((path, page.title));
     };
     let content = content(dir, experiment)?;
+    if let Some(name) = markdown_file(experiment) {
+        write_atomic(&dir.join(name), content.markdown.as_bytes())?;
+    }
     let page = Page {
         title: format!("{experiment}: {}", dir.display()),
         metadata: Some(&content.metadata),
