@@ -456,10 +456,11 @@ fn compare_writes_tables_runs_and_plots_that_agree() {
     assert_report_pages(&out, dir.path());
 }
 
-/// `pfbench report DIR` writes DIR/index.html: the metadata, every table row of table.md,
+/// compare wrote its page, and `pfbench report DIR` writes DIR/index.html again: the metadata, every table row of table.md,
 /// each SVG chart inline and links to the data files, no script; for the folder above it,
 /// that page again and an index linking it.
 fn assert_report_pages(out: &Path, parent: &Path) {
+    assert!(out.join("index.html").is_file(), "compare writes its page");
     let o = pfbench(&["report", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();

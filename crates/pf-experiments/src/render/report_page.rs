@@ -175,9 +175,19 @@ fn notes_page(dir: &Path) -> Result<Page<'static>> {
     })
 }
 
+/// What [`write_report_page`] wrote.
+pub struct PageWritten {
+    /// The page.
+    pub path: PathBuf,
+    /// Its title.
+    pub title: String,
+    /// Files written: the page, the Markdown file and the charts (PNG and SVG each).
+    pub files: usize,
+}
+
 /// Writes `dir/index.html` from the report in `dir` (or its README.md when it holds no
-/// report), with the report's Markdown file and charts redrawn; returns its path and title.
-pub fn write_report_page(dir: &Path) -> Result<(PathBuf, String)> {
+/// report), with the report's Markdown file and charts redrawn.
+pub fn write_report_page(dir: &Path) -> Result<PageWritten> {
     let path = dir.join(INDEX_HTML);
     let Some(experiment) = experiment_in(dir) else {
         if !dir.join(README).is_file() {
@@ -188,10 +198,15 @@ pub fn write_report_page(dir: &Path) -> Result<(PathBuf, String)> {
         }
         let page = notes_page(dir)?;
         write_atomic(&path, page_html(&page).as_bytes())?;
-        return Ok((path, page.title));
+        return Ok(PageWritten {
+            path,
+            title: page.title,
+            files: 1,
+        });
     };
     let content = content(dir, experiment)?;
-    if let Some(name) = markdown_file(experiment) {
+    let md_file = markdown_file(experiment);
+    if let Some(name) = md_file {
         write_atomic(&dir.join(name), content.markdown.as_bytes())?;
     }
     let page = Page {
@@ -203,7 +218,11 @@ pub fn write_report_page(dir: &Path) -> Result<(PathBuf, String)> {
         files: data_files(dir)?,
     };
     write_atomic(&path, page_html(&page).as_bytes())?;
-    Ok((path, page.title))
+    Ok(PageWritten {
+        path,
+        files: 1 + usize::from(md_file.is_some()) + 2 * page.plots.len(),
+        title: page.title,
+    })
 }
 
 /// Whether `dir` gets a page: it holds a report or a README.md.
@@ -244,14 +263,10 @@ pub fn write_report_tree(root: &Path) -> Result<Vec<PathBuf>> {
         if dir == root {
             continue;
         }
-        let (page, title) = write_report_page(&dir)?;
-        let link = page
-            .strip_prefix(root)
-            .unwrap_or(&page)
-            .display()
-            .to_string();
-        links.push_str(&format!("- [{title}]({link})\n"));
-        written.push(page);
+        let page = write_report_page(&dir)?;
+        let link = page.path.strip_prefix(root).unwrap_or(&page.path);
+        links.push_str(&format!("- [{}]({})\n", page.title, link.display()));
+        written.push(page.path);
     }
     if written.is_empty() {
         bail!("{}: no result directory below it", root.display());
@@ -277,6 +292,6 @@ pub fn write_reports(dir: &Path) -> Result<Vec<PathBuf>> {
     let below = result_dirs(dir)?.iter().any(|d| d != dir);
     match experiment_in(dir).is_none() && below {
         true => write_report_tree(dir),
-        false => Ok(vec![write_report_page(dir)?.0]),
+        false => Ok(vec![write_report_page(dir)?.path]),
     }
 }
