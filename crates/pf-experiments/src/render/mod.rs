@@ -9,4 +9,5 @@ pub mod html;
 pub mod markdown;
 pub mod publish;
 pub mod replot;
+pub mod report_kind;
 pub mod report_page;

@@ -7,26 +7,26 @@ use anyhow::{Result, bail};
 
 use super::chart::{Chart, write_chart};
 use super::charts;
+use super::report_kind::ReportKind;
 use crate::schema::read::read;
 
-/// The charts of the report found in `dir`.
+/// The charts of the report found in `dir` (none for perf and tune-rho, which draw none).
 pub fn charts_in(dir: &Path) -> Result<Vec<Chart>> {
-    let file = |name: &str| dir.join(name);
-    Ok(if file("table.json").exists() {
-        charts::compare::compare_charts(&read(&file("table.json"))?)
-    } else if file("sweep.json").exists() {
-        charts::sweep::sweep_charts(&read(&file("sweep.json"))?)
-    } else if file("convergence.json").exists() {
-        charts::convergence::convergence_charts(&read(&file("convergence.json"))?)
-    } else if file("stability.json").exists() {
-        charts::stability::stability_charts(&read(&file("stability.json"))?)
-    } else if file("validate.json").exists() {
-        charts::validation::validation_charts(&read(&file("validate.json"))?)
-    } else {
+    let Some(kind) = ReportKind::of(dir) else {
         bail!(
-            "{}: no table.json, sweep.json, convergence.json, stability.json or validate.json (not a compare, sweep-rho, convergence, stability or validate directory)",
-            dir.display()
-        )
+            "{}: no {} (not a result directory)",
+            dir.display(),
+            ReportKind::file_list()
+        );
+    };
+    let file = dir.join(kind.json_file());
+    Ok(match kind {
+        ReportKind::Compare => charts::compare::compare_charts(&read(&file)?),
+        ReportKind::Sweep => charts::sweep::sweep_charts(&read(&file)?),
+        ReportKind::Convergence => charts::convergence::convergence_charts(&read(&file)?),
+        ReportKind::Stability => charts::stability::stability_charts(&read(&file)?),
+        ReportKind::Validate => charts::validation::validation_charts(&read(&file)?),
+        ReportKind::Perf | ReportKind::Tune => Vec::new(),
     })
 }
 

@@ -6,10 +6,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 
-use super::chart::{Chart, write_chart};
+use super::chart::write_chart;
 use super::html::{InlinePlot, Page, page_html};
 use super::markdown;
 use super::replot::charts_in;
+use super::report_kind::ReportKind;
 use crate::output::files::write_atomic;
 use crate::schema::compare::CompareReport;
 use crate::schema::convergence::ConvergenceReport;
@@ -26,79 +27,48 @@ pub const INDEX_HTML: &str = "index.html";
 /// The notes of a directory written before reports were JSON (and of `results/` itself).
 const README: &str = "README.md";
 
-/// The report files a result directory may hold, with the experiment that writes each.
-const REPORTS: [(&str, &str); 7] = [
-    ("table.json", "compare"),
-    ("sweep.json", "sweep-rho"),
-    ("convergence.json", "convergence"),
-    ("stability.json", "stability"),
-    ("validate.json", "validate"),
-    ("perf.json", "perf"),
-    ("tune.json", "tune-rho"),
-];
-
-/// The experiment whose report `dir` holds, if any.
-pub fn experiment_in(dir: &Path) -> Option<&'static str> {
-    REPORTS
-        .iter()
-        .find(|(file, _)| dir.join(file).is_file())
-        .map(|(_, experiment)| *experiment)
-}
-
-/// The Markdown file an experiment writes beside its JSON, rewritten with the page so that
-/// the two say the same (none for the experiments that write none).
-fn markdown_file(experiment: &str) -> Option<&'static str> {
-    match experiment {
-        "compare" => Some("table.md"),
-        "stability" => Some("stability.md"),
-        "validate" => Some("validate.md"),
-        "perf" => Some("perf.md"),
-        _ => None,
-    }
-}
-
 /// A report's metadata and Markdown.
 struct Content {
     metadata: Metadata,
     markdown: String,
 }
 
-/// Reads the report of `experiment` in `dir`.
-fn content(dir: &Path, experiment: &str) -> Result<Content> {
-    let file = |name: &str| dir.join(name);
-    let (metadata, markdown) = match experiment {
-        "compare" => {
-            let r: CompareReport = read(&file("table.json"))?;
+/// Reads the report of `kind` in `dir`.
+fn content(dir: &Path, kind: ReportKind) -> Result<Content> {
+    let file = dir.join(kind.json_file());
+    let (metadata, markdown) = match kind {
+        ReportKind::Compare => {
+            let r: CompareReport = read(&file)?;
             let md = markdown::compare::table_markdown(&r);
             (r.metadata, md)
         }
-        "sweep-rho" => {
-            let r: SweepReport = read(&file("sweep.json"))?;
+        ReportKind::Sweep => {
+            let r: SweepReport = read(&file)?;
             let md = markdown::sweep::sweep_text(&r);
             (r.metadata, md)
         }
-        "convergence" => {
-            let r: ConvergenceReport = read(&file("convergence.json"))?;
+        ReportKind::Convergence => {
+            let r: ConvergenceReport = read(&file)?;
             let md = markdown::convergence::convergence_markdown(&r);
             (r.metadata, md)
         }
-        "stability" => {
-            let r: StabilityReport = read(&file("stability.json"))?;
+        ReportKind::Stability => {
+            let r: StabilityReport = read(&file)?;
             let md = markdown::stability::stability_markdown(&r);
             (r.metadata, md)
         }
-        "validate" => {
-            let r: ValidationReport = read(&file("validate.json"))?;
+        ReportKind::Validate => {
+            let r: ValidationReport = read(&file)?;
             let md = markdown::validation::validation_markdown(&r);
             (r.metadata, md)
         }
-        "perf" => {
-            let r: PerfReport = read(&file("perf.json"))?;
+        ReportKind::Perf => {
+            let r: PerfReport = read(&file)?;
             let md = markdown::perf::perf_markdown(&r);
             (r.metadata, md)
         }
-        _ => {
-            let r: TuneReport = read(&file("tune.json"))?;
+        ReportKind::Tune => {
+            let r: TuneReport = read(&file)?;
             let md = markdown::sweep::tune_text(&r);
             (r.metadata, md)
         }
@@ -106,14 +76,9 @@ fn content(dir: &Path, experiment: &str) -> Result<Content> {
     Ok(Content { metadata, markdown })
 }
 
-/// The charts of the report in `dir`, redrawn, with their SVG text (none for perf and
-/// tune-rho, which draw none).
-fn plots(dir: &Path, experiment: &str) -> Result<Vec<InlinePlot>> {
-    let charts: Vec<Chart> = match experiment {
-        "perf" | "tune-rho" => Vec::new(),
-        _ => charts_in(dir)?,
-    };
-    charts
+/// The charts of the report in `dir`, redrawn, with their SVG text.
+fn plots(dir: &Path) -> Result<Vec<InlinePlot>> {
+    charts_in(dir)?
         .iter()
         .map(|chart| {
             let [_, svg] = write_chart(dir, chart)?;
@@ -127,13 +92,25 @@ fn plots(dir: &Path, experiment: &str) -> Result<Vec<InlinePlot>> {
         .collect()
 }
 
+/// The entries of `dir` (an error names it).
+fn entries(dir: &Path) -> Result<Vec<PathBuf>> {
+    Ok(std::fs::read_dir(dir)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", dir.display()))?
+        .flatten()
+        .map(|e| e.path())
+        .collect())
+}
+
 /// The files of `dir` the page links, sorted: its CSV, JSON and Markdown files and its
 /// folders (`cases/` and the like).
 fn data_files(dir: &Path) -> Result<Vec<String>> {
     let mut files = Vec::new();
-    for entry in std::fs::read_dir(dir)?.flatten() {
-        let name = entry.file_name().to_string_lossy().into_owned();
-        let path = entry.path();
+    for path in entries(dir)? {
+        let name = path
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
         let data = path
             .extension()
             .is_some_and(|e| e == "csv" || e == "json" || e == "md");
@@ -149,9 +126,8 @@ fn data_files(dir: &Path) -> Result<Vec<String>> {
 
 /// The PNG pictures of `dir`, sorted.
 fn pictures(dir: &Path) -> Result<Vec<String>> {
-    let mut found: Vec<String> = std::fs::read_dir(dir)?
-        .flatten()
-        .map(|e| e.path())
+    let mut found: Vec<String> = entries(dir)?
+        .into_iter()
         .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "png"))
         .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
         .collect();
@@ -189,11 +165,12 @@ pub struct PageWritten {
 /// report), with the report's Markdown file and charts redrawn.
 pub fn write_report_page(dir: &Path) -> Result<PageWritten> {
     let path = dir.join(INDEX_HTML);
-    let Some(experiment) = experiment_in(dir) else {
+    let Some(kind) = ReportKind::of(dir) else {
         if !dir.join(README).is_file() {
             bail!(
-                "{}: no table.json, sweep.json, convergence.json, stability.json, validate.json, perf.json, tune.json or README.md (not a result directory)",
-                dir.display()
+                "{}: no {} or README.md (not a result directory)",
+                dir.display(),
+                ReportKind::file_list()
             );
         }
         let page = notes_page(dir)?;
@@ -204,16 +181,16 @@ pub fn write_report_page(dir: &Path) -> Result<PageWritten> {
             files: 1,
         });
     };
-    let content = content(dir, experiment)?;
-    let md_file = markdown_file(experiment);
+    let content = content(dir, kind)?;
+    let md_file = kind.markdown_file();
     if let Some(name) = md_file {
         write_atomic(&dir.join(name), content.markdown.as_bytes())?;
     }
     let page = Page {
-        title: format!("{experiment}: {}", dir.display()),
+        title: format!("{}: {}", kind.experiment(), dir.display()),
         metadata: Some(&content.metadata),
         markdown: content.markdown,
-        plots: plots(dir, experiment)?,
+        plots: plots(dir)?,
         pictures: Vec::new(),
         files: data_files(dir)?,
     };
@@ -227,7 +204,7 @@ pub fn write_report_page(dir: &Path) -> Result<PageWritten> {
 
 /// Whether `dir` gets a page: it holds a report or a README.md.
 pub fn is_result_dir(dir: &Path) -> bool {
-    experiment_in(dir).is_some() || dir.join(README).is_file()
+    ReportKind::of(dir).is_some() || dir.join(README).is_file()
 }
 
 /// Every result directory under `root` (itself included), depth first in name order; the
@@ -237,10 +214,8 @@ pub fn result_dirs(root: &Path) -> Result<Vec<PathBuf>> {
     if is_result_dir(root) {
         found.push(root.to_path_buf());
     }
-    let mut children: Vec<PathBuf> = std::fs::read_dir(root)
-        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", root.display()))?
-        .flatten()
-        .map(|e| e.path())
+    let mut children: Vec<PathBuf> = entries(root)?
+        .into_iter()
         .filter(|p| p.is_dir())
         .filter(|p| {
             let name = p.file_name().unwrap_or_default().to_string_lossy();
@@ -290,7 +265,7 @@ pub fn write_report_tree(root: &Path) -> Result<Vec<PathBuf>> {
 /// below DIR, theirs and DIR's index; else the page of DIR's README.md.
 pub fn write_reports(dir: &Path) -> Result<Vec<PathBuf>> {
     let below = result_dirs(dir)?.iter().any(|d| d != dir);
-    match experiment_in(dir).is_none() && below {
+    match ReportKind::of(dir).is_none() && below {
         true => write_report_tree(dir),
         false => Ok(vec![write_report_page(dir)?.path]),
     }
