@@ -16,7 +16,20 @@ shots=target/report-screenshots
 mkdir -p "$shots"
 pages=${PAGES:-$(find results -name index.html -not -path "*/cases/*" | sort)}
 [ -n "$pages" ] || { echo "no pages to check (run pfbench report results first)" >&2; exit 1; }
-browser() { chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "$@" 2> /dev/null; }
+# Headless chromium in a container: no sandbox, no GPU, no /dev/shm (often too small
+# there); it crashes now and then (a segmentation fault seen once in 40 pages), so each
+# call gets three tries.
+browser() {
+  local try
+  for try in 1 2 3; do
+    if chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage \
+      --hide-scrollbars "$@" 2> /dev/null; then
+      return 0
+    fi
+    echo "chromium failed (try $try of 3): $*" >&2
+  done
+  return 1
+}
 failed=0
 for page in $pages; do
   url="file://$(realpath "$page")"
