@@ -3,10 +3,12 @@
 //! and a verdict, beside the changes in outer iterations, density error and artifacts
 //! (docs/design.md §5.11). Nothing is rerun.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 
+use super::options::parse_share;
 use crate::schema::compare::{CompareReport, RunResult};
 use crate::schema::diff::{DiffReport, DiffRow, DiffSide, Verdict};
 use crate::schema::read::read;
@@ -22,16 +24,6 @@ pub struct DiffArgs {
     /// its noise: the ratio's whole interval above 1 + share.
     #[arg(long, value_name = "SHARE", value_parser = parse_share)]
     pub fail_above: Option<f64>,
-}
-
-/// Parses a non-negative share.
-fn parse_share(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(format!(
-            "'{text}' is not a share (a number >= 0, e.g. 0.05)"
-        )),
-    }
 }
 
 /// The report file a path names: the file itself, or `table.json` in a directory.
@@ -67,12 +59,16 @@ fn key(scene: &str, run: &RunResult) -> String {
     format!("{scene} {} tau={:e}", run.solver.spec, run.tau)
 }
 
-/// Every (scene, run) of a report.
-fn rows(report: &CompareReport) -> Vec<(String, &RunResult)> {
+/// Every run of a report with its key and scene, in the report's order.
+fn rows(report: &CompareReport) -> Vec<(String, &str, &RunResult)> {
     report
         .scenes
         .iter()
-        .flat_map(|s| s.runs.iter().map(move |r| (key(&s.name, r), r)))
+        .flat_map(|s| {
+            s.runs
+                .iter()
+                .map(move |r| (key(&s.name, r), s.name.as_str(), r))
+        })
         .collect()
 }
 
@@ -84,32 +80,27 @@ pub fn match_reports(
     new_name: String,
 ) -> DiffReport {
     let (old_rows, new_rows) = (rows(old), rows(new));
-    let find = |rows: &[(String, &RunResult)], k: &str| rows.iter().any(|(key, _)| key == k);
-    let mut matched = Vec::new();
-    for scene in &new.scenes {
-        for run in &scene.runs {
-            let k = key(&scene.name, run);
-            if let Some((_, before)) = old_rows.iter().find(|(key, _)| *key == k) {
-                matched.push(row(&scene.name, before, run));
-            }
-        }
-    }
+    let old_by_key: BTreeMap<&str, &RunResult> =
+        old_rows.iter().map(|(k, _, r)| (k.as_str(), *r)).collect();
+    let new_keys: BTreeSet<&str> = new_rows.iter().map(|(k, _, _)| k.as_str()).collect();
+    let matched = new_rows
+        .iter()
+        .filter_map(|(k, scene, run)| old_by_key.get(k.as_str()).map(|b| row(scene, b, run)))
+        .collect();
+    let unmatched = |rows: &[(String, &str, &RunResult)], in_other: &dyn Fn(&str) -> bool| {
+        rows.iter()
+            .filter(|(k, _, _)| !in_other(k))
+            .map(|(k, _, _)| k.clone())
+            .collect()
+    };
     DiffReport {
         old: old_name,
         new: new_name,
         old_metadata: old.metadata.clone(),
         new_metadata: new.metadata.clone(),
         rows: matched,
-        only_old: old_rows
-            .iter()
-            .filter(|(k, _)| !find(&new_rows, k))
-            .map(|(k, _)| k.clone())
-            .collect(),
-        only_new: new_rows
-            .iter()
-            .filter(|(k, _)| !find(&old_rows, k))
-            .map(|(k, _)| k.clone())
-            .collect(),
+        only_old: unmatched(&old_rows, &|k| new_keys.contains(k)),
+        only_new: unmatched(&new_rows, &|k| old_by_key.contains_key(k)),
     }
 }
 

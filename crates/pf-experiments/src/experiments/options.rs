@@ -113,6 +113,16 @@ pub fn parse_positive(text: &str) -> Result<f64, String> {
     }
 }
 
+/// Parses a share: a number at least 0 (0.05 for 5%).
+pub fn parse_share(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!(
+            "'{text}' is not a share (a number >= 0, e.g. 0.05)"
+        )),
+    }
+}
+
 /// Parses a positive number of seconds.
 pub fn parse_seconds(text: &str) -> Result<f64, String> {
     parse_positive(text).map_err(|_| format!("'{text}' is not a positive number of seconds"))

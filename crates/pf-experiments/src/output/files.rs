@@ -18,6 +18,11 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     rename_into_place(&tmp, path)
 }
 
+/// The text of `path`; an error names the file.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
+}
+
 /// A temporary name beside `path` that keeps its extension (`plot.png` -> `plot.tmp.png`),
 /// for writers that pick the format from it; rename it onto `path` when complete.
 pub fn temporary_beside(path: &Path) -> std::path::PathBuf {

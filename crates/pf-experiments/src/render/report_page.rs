@@ -5,13 +5,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
+use serde::de::DeserializeOwned;
 
 use super::chart::write_chart;
 use super::html::{InlinePlot, Page, page_html};
 use super::markdown;
 use super::replot::charts_in;
 use super::report_kind::ReportKind;
-use crate::output::files::write_atomic;
+use crate::output::files::{read_text, write_atomic};
 use crate::schema::compare::CompareReport;
 use crate::schema::convergence::ConvergenceReport;
 use crate::schema::metadata::Metadata;
@@ -33,47 +34,48 @@ struct Content {
     markdown: String,
 }
 
+/// Reads report `R` from `file`: its Markdown by `text`, its metadata.
+fn load<R: DeserializeOwned>(
+    file: &Path,
+    text: fn(&R) -> String,
+    metadata: fn(R) -> Metadata,
+) -> Result<Content> {
+    let report: R = read(file)?;
+    let markdown = text(&report);
+    Ok(Content {
+        metadata: metadata(report),
+        markdown,
+    })
+}
+
 /// Reads the report of `kind` in `dir`.
 fn content(dir: &Path, kind: ReportKind) -> Result<Content> {
-    let file = dir.join(kind.json_file());
-    let (metadata, markdown) = match kind {
-        ReportKind::Compare => {
-            let r: CompareReport = read(&file)?;
-            let md = markdown::compare::table_markdown(&r);
-            (r.metadata, md)
-        }
-        ReportKind::Sweep => {
-            let r: SweepReport = read(&file)?;
-            let md = markdown::sweep::sweep_text(&r);
-            (r.metadata, md)
-        }
-        ReportKind::Convergence => {
-            let r: ConvergenceReport = read(&file)?;
-            let md = markdown::convergence::convergence_markdown(&r);
-            (r.metadata, md)
-        }
-        ReportKind::Stability => {
-            let r: StabilityReport = read(&file)?;
-            let md = markdown::stability::stability_markdown(&r);
-            (r.metadata, md)
-        }
-        ReportKind::Validate => {
-            let r: ValidationReport = read(&file)?;
-            let md = markdown::validation::validation_markdown(&r);
-            (r.metadata, md)
-        }
-        ReportKind::Perf => {
-            let r: PerfReport = read(&file)?;
-            let md = markdown::perf::perf_markdown(&r);
-            (r.metadata, md)
-        }
-        ReportKind::Tune => {
-            let r: TuneReport = read(&file)?;
-            let md = markdown::sweep::tune_text(&r);
-            (r.metadata, md)
-        }
-    };
-    Ok(Content { metadata, markdown })
+    let f = dir.join(kind.json_file());
+    match kind {
+        ReportKind::Compare => load(&f, markdown::compare::table_markdown, |r: CompareReport| {
+            r.metadata
+        }),
+        ReportKind::Sweep => load(&f, markdown::sweep::sweep_text, |r: SweepReport| r.metadata),
+        ReportKind::Convergence => load(
+            &f,
+            markdown::convergence::convergence_markdown,
+            |r: ConvergenceReport| r.metadata,
+        ),
+        ReportKind::Stability => load(
+            &f,
+            markdown::stability::stability_markdown,
+            |r: StabilityReport| r.metadata,
+        ),
+        ReportKind::Validate => load(
+            &f,
+            markdown::validation::validation_markdown,
+            |r: ValidationReport| r.metadata,
+        ),
+        ReportKind::Perf => load(&f, markdown::perf::perf_markdown, |r: PerfReport| {
+            r.metadata
+        }),
+        ReportKind::Tune => load(&f, markdown::sweep::tune_text, |r: TuneReport| r.metadata),
+    }
 }
 
 /// The charts of the report in `dir`, redrawn, with their SVG text.
@@ -82,11 +84,9 @@ fn plots(dir: &Path) -> Result<Vec<InlinePlot>> {
         .iter()
         .map(|chart| {
             let [_, svg] = write_chart(dir, chart)?;
-            let text = std::fs::read_to_string(&svg)
-                .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", svg.display()))?;
             Ok(InlinePlot {
                 stem: chart.stem.clone(),
-                svg: text,
+                svg: read_text(&svg)?,
             })
         })
         .collect()
@@ -138,9 +138,7 @@ fn pictures(dir: &Path) -> Result<Vec<String>> {
 /// The page of a directory whose only report is its README.md (results written before
 /// reports were JSON): the README, its pictures and its files.
 fn notes_page(dir: &Path) -> Result<Page<'static>> {
-    let readme = dir.join(README);
-    let markdown = std::fs::read_to_string(&readme)
-        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", readme.display()))?;
+    let markdown = read_text(&dir.join(README))?;
     Ok(Page {
         title: format!("notes: {}", dir.display()),
         metadata: None,
@@ -246,7 +244,10 @@ pub fn write_report_tree(root: &Path) -> Result<Vec<PathBuf>> {
     if written.is_empty() {
         bail!("{}: no result directory below it", root.display());
     }
-    let readme = std::fs::read_to_string(root.join(README)).unwrap_or_default();
+    let readme = match root.join(README) {
+        path if path.is_file() => read_text(&path)?,
+        _ => String::new(),
+    };
     let page = Page {
         title: format!("pfbench results: {}", root.display()),
         metadata: None,
