@@ -1,6 +1,7 @@
 //! `pfbench`: Projective Fluids simulations and solver comparisons from the command line.
 //! Argument parsing, printing and exit codes only; the work is pf-experiments'.
 
+mod distributed;
 mod solvers;
 
 use std::path::PathBuf;
@@ -10,7 +11,6 @@ use std::sync::Arc;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use pf_experiments::execute::interrupt::{catch_interrupt, interrupted};
-use pf_experiments::execute::runner::work;
 use pf_experiments::experiments::{
     compare, convergence, diff, perf, single_run, stability, sweep_rho, tune_rho, validate,
 };
@@ -66,17 +66,29 @@ enum Command {
     Solvers,
     /// Render a PNG of a scene's start, or of a frame of a run directory written with --frames.
     Snapshot(snapshot::SnapshotArgs),
-    /// Run one case of an experiment directory's plan.json in this process.
-    #[command(hide = true)]
-    Work {
-        /// The experiment directory.
+    /// Write an experiment's plan.json and copy its inputs into DIR, running nothing: then
+    /// `pfbench work DIR` (here, by shard, or as SLURM array tasks) and `pfbench collect DIR`.
+    Plan {
+        /// The experiment and its options as for the command itself, `--out DIR` required
+        /// (e.g. `compare bench-scenes/dam_break_small.json --repeat 2 --out DIR`).
+        #[arg(
+            trailing_var_arg = true,
+            allow_hyphen_values = true,
+            required = true,
+            value_name = "EXPERIMENT ARGS"
+        )]
+        experiment: Vec<String>,
+    },
+    /// Run cases of an experiment directory's plan.json: one case, one group (--array), a
+    /// shard, or every case not complete.
+    Work(distributed::WorkArgs),
+    /// Write a planned experiment's report (tables, plots, page) from its complete cases.
+    Collect {
+        /// The experiment directory written by `pfbench plan`.
         dir: PathBuf,
-        /// The case id.
+        /// Collect even when this binary is not the build that wrote the plan.
         #[arg(long)]
-        case: String,
-        /// No progress output.
-        #[arg(long, short)]
-        quiet: bool,
+        any_build: bool,
     },
 }
 
@@ -194,12 +206,9 @@ fn dispatch(command: &Command) -> Result<ExitCode> {
         Command::Run(args) => return run(args, &registry),
         Command::Snapshot(args) => println!("wrote {}", snapshot::snapshot(args)?.display()),
         Command::Solvers => solvers::print(&registry),
-        Command::Work { dir, case, quiet } => {
-            let summary = work(dir, case, *quiet)?;
-            if summary.status != RunStatus::Completed {
-                return Ok(ExitCode::from(2));
-            }
-        }
+        Command::Plan { experiment } => return distributed::plan(experiment),
+        Command::Work(args) => return distributed::run_work(args),
+        Command::Collect { dir, any_build } => return distributed::collect(dir, *any_build),
     }
     Ok(finished())
 }

@@ -47,6 +47,15 @@ fn mesh_origin(scene: &Scene, spec: &ObstacleSpec) -> (String, Option<PathBuf>) 
     (path.display().to_string(), Some(path))
 }
 
+/// The OBJ files the scene's obstacles read (built-in meshes read none), in obstacle order.
+pub fn mesh_files(scene: &Scene) -> Vec<PathBuf> {
+    scene
+        .obstacles
+        .iter()
+        .filter_map(|spec| mesh_origin(scene, spec).1)
+        .collect()
+}
+
 /// The closed parts of obstacle `index`, transformed.
 fn obstacle_parts(scene: &Scene, index: usize) -> Result<Vec<TriangleMesh>, SceneError> {
     let spec = &scene.obstacles[index];

@@ -3,6 +3,7 @@
 
 pub mod case;
 pub mod gauge_log;
+pub mod groups;
 pub mod interrupt;
 pub mod observer;
 pub mod pause;
@@ -11,3 +12,4 @@ pub mod runner;
 pub mod scene;
 pub mod simulate;
 pub mod solver;
+pub mod work;

@@ -3,6 +3,9 @@
 //! `cases/<id>/` once its `summary.json` is written, so that a killed or repeated run never
 //! leaves half a result and a complete case is never redone. A case that fails is recorded
 //! and the next one runs; Ctrl-C stops after the current step, leaving that case incomplete.
+//! The same runner plans without running (`pfbench plan`) and collects without running
+//! (`pfbench collect`), so that every experiment splits into plan, work and collect without
+//! knowing it (docs/design.md §7.4).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -15,8 +18,9 @@ use super::case::{Env, execute, failed_summary};
 use super::interrupt::interrupted;
 use super::observer::NoObserver;
 use crate::output::files::write_json;
+use crate::output::inputs::copy_inputs;
 use crate::schema::case::CaseSummary;
-use crate::schema::plan::{Case, Plan};
+use crate::schema::plan::{Case, Plan, PlanOrigin, SceneSource};
 use crate::schema::read::read;
 use crate::schema::status::RunStatus;
 
@@ -50,6 +54,29 @@ impl Results {
     }
 }
 
+/// What the runner does with the plans it is given.
+#[derive(Clone, Debug, Default)]
+pub enum RunMode {
+    /// Runs every case not yet complete (the single-machine commands).
+    #[default]
+    Run,
+    /// Writes `plan.json` with this origin and copies the inputs; runs nothing and ends the
+    /// experiment with [`PlanWritten`] (`pfbench plan`).
+    Plan(Box<PlanOrigin>),
+    /// Runs nothing: every case must be complete (`pfbench collect`).
+    Collect,
+}
+
+/// The error that ends an experiment run by `pfbench plan` once its plan is written.
+#[derive(Debug, thiserror::Error)]
+#[error("planned {cases} cases in {dir}")]
+pub struct PlanWritten {
+    /// The experiment directory.
+    pub dir: PathBuf,
+    /// Cases planned.
+    pub cases: usize,
+}
+
 /// Runs plans in one experiment directory.
 pub struct Runner {
     dir: PathBuf,
@@ -58,6 +85,8 @@ pub struct Runner {
     registry: Arc<Registry>,
     pools: BTreeMap<usize, rayon::ThreadPool>,
     planned: Option<Plan>,
+    mode: RunMode,
+    inputs: Vec<PathBuf>,
 }
 
 impl Runner {
@@ -77,16 +106,89 @@ impl Runner {
             registry,
             pools: BTreeMap::new(),
             planned: None,
+            mode: RunMode::Run,
+            inputs: Vec::new(),
         }
+    }
+
+    /// The same runner in `mode`.
+    pub fn with_mode(self, mode: RunMode) -> Self {
+        Self { mode, ..self }
+    }
+
+    /// Names a file besides the scenes that the experiment reads (e.g. a measured record), so
+    /// that a planned experiment copies it too.
+    pub fn add_input(&mut self, file: &Path) {
+        self.inputs.push(file.to_path_buf());
     }
 
     /// Runs every case of `plan` not yet complete; `plan.json` lists every case planned in
     /// this directory so far (a sequential search plans round after round).
     pub fn run(&mut self, plan: &Plan) -> Result<Results> {
-        self.record_plan(plan)?;
+        match self.mode.clone() {
+            RunMode::Run => {
+                self.record_plan(plan, None)?;
+                self.run_cases(&plan.cases)
+            }
+            RunMode::Plan(origin) => {
+                let inputs = self.plan_inputs(plan)?;
+                let inputs = copy_inputs(&self.dir, &inputs)?;
+                self.record_plan(plan, Some(PlanOrigin { inputs, ..*origin }))?;
+                Err(PlanWritten {
+                    dir: self.dir.clone(),
+                    cases: plan.cases.len(),
+                }
+                .into())
+            }
+            RunMode::Collect => self.collected(plan),
+        }
+    }
+
+    /// The files a planned experiment reads: its cases' scene files, their OBJ meshes and the
+    /// inputs named with [`Runner::add_input`].
+    fn plan_inputs(&self, plan: &Plan) -> Result<Vec<PathBuf>> {
+        let mut files = self.inputs.clone();
+        for case in &plan.cases {
+            if let SceneSource::File(path) = &case.scene {
+                let scene = pf_scenes::load(path)?;
+                files.push(path.clone());
+                files.extend(pf_scenes::world::mesh_files(&scene));
+            }
+        }
+        Ok(files)
+    }
+
+    /// The summaries of `plan`'s cases, every one of which must be complete.
+    fn collected(&self, plan: &Plan) -> Result<Results> {
         let mut results = Results::default();
-        let total = plan.cases.len();
-        for (k, case) in plan.cases.iter().enumerate() {
+        let mut missing = Vec::new();
+        for case in &plan.cases {
+            match complete(&self.dir, case) {
+                Some(summary) => results.done.push((case.clone(), summary)),
+                None => missing.push(case.id.as_str()),
+            }
+        }
+        if !missing.is_empty() {
+            bail!(
+                "{}: {} of {} cases are not complete ({}); run them with `pfbench work {} \
+                 --missing` (or `scripts/slurm/submit.sh {} --missing`), then collect again",
+                self.dir.display(),
+                missing.len(),
+                plan.cases.len(),
+                abbreviated(&missing),
+                self.dir.display(),
+                self.dir.display()
+            );
+        }
+        Ok(results)
+    }
+
+    /// Runs every case of `cases` not yet complete, in order (their needs among them or
+    /// complete).
+    pub fn run_cases(&mut self, cases: &[Case]) -> Result<Results> {
+        let mut results = Results::default();
+        let total = cases.len();
+        for (k, case) in cases.iter().enumerate() {
             if interrupted() {
                 results.interrupted = true;
                 break;
@@ -110,11 +212,12 @@ impl Runner {
     }
 
     /// Adds `plan`'s cases to `plan.json`, refusing duplicate ids and unknown needs.
-    fn record_plan(&mut self, plan: &Plan) -> Result<()> {
+    fn record_plan(&mut self, plan: &Plan, origin: Option<PlanOrigin>) -> Result<()> {
         let mut all = self
             .planned
             .take()
             .unwrap_or_else(|| Plan::new(&plan.experiment, Vec::new()));
+        all.origin = origin.or(all.origin);
         for case in &plan.cases {
             if all.case(&case.id).is_some() {
                 bail!("the plan has case {} twice", case.id);
@@ -134,13 +237,33 @@ impl Runner {
         Ok(())
     }
 
+    /// Runs `case` alone in this process, which is its own (`pfbench work DIR --case ID`: the
+    /// child side of an isolated case, and a way to run one case by hand); its needs must be
+    /// complete.
+    pub fn run_alone(&mut self, case: &Case) -> Result<Option<CaseSummary>> {
+        let incomplete = case.needs.iter().find(|n| {
+            read::<CaseSummary>(&case_dir(&self.dir, n).join(SUMMARY))
+                .ok()
+                .is_none_or(|s| s.status != RunStatus::Completed)
+        });
+        if let Some(need) = incomplete {
+            bail!("case {}: needs case {need}, which is not complete", case.id);
+        }
+        let summary = self.run_here(case, true);
+        if summary.status == RunStatus::Interrupted {
+            bail!("case {}: interrupted; nothing written", case.id);
+        }
+        self.finish(case, summary)
+    }
+
     /// Runs one case; none when Ctrl-C left it incomplete.
     fn run_case(&mut self, case: &Case, results: &Results) -> Result<Option<CaseSummary>> {
-        if let Some(need) = case.needs.iter().find(|n| {
-            results
-                .get(n)
-                .is_none_or(|s| s.status != RunStatus::Completed)
-        }) {
+        let done = |n: &String| match results.get(n) {
+            Some(s) => s.status == RunStatus::Completed,
+            None => read::<CaseSummary>(&case_dir(&self.dir, n).join(SUMMARY))
+                .is_ok_and(|s| s.status == RunStatus::Completed),
+        };
+        if let Some(need) = case.needs.iter().find(|n| !done(n)) {
             let why = format!("needs case {need}, which did not complete");
             return self.finish(case, failed_summary(case, why, case.threads));
         }
@@ -263,18 +386,10 @@ fn describe(s: &CaseSummary) -> String {
     line
 }
 
-/// Runs case `id` of the plan in `dir` in this process (`pfbench work DIR --case ID`): the
-/// child side of an isolated case, and a way to run one case by hand.
-pub fn work(dir: &Path, id: &str, quiet: bool) -> Result<CaseSummary> {
-    let plan: Plan = read(&dir.join("plan.json"))?;
-    let Some(case) = plan.case(id) else {
-        bail!("{}: no case {id} in plan.json", dir.display());
-    };
-    let mut runner = Runner::new(dir, quiet, None, Arc::new(Registry::builtin()));
-    let summary = runner.run_here(case, true);
-    if summary.status == RunStatus::Interrupted {
-        bail!("case {id}: interrupted; nothing written");
+/// The first few of `ids`, joined, with how many more there are.
+pub fn abbreviated(ids: &[&str]) -> String {
+    match ids.len() {
+        0..=5 => ids.join(", "),
+        n => format!("{} and {} more", ids[..5].join(", "), n - 5),
     }
-    runner.finish(case, summary.clone())?;
-    Ok(summary)
 }

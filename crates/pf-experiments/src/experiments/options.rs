@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use crate::execute::runner::RunMode;
 use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
 
 /// The two optional bounds of a step (docs/design.md eq. 2.17a and 2.18c), off by default
@@ -36,6 +37,9 @@ pub struct OutputArgs {
     /// No progress output (and, for `run`, no summary).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Run, only plan (`pfbench plan`) or only collect (`pfbench collect`); not an option.
+    #[arg(skip)]
+    pub mode: RunMode,
 }
 
 impl OutputArgs {

@@ -13,8 +13,8 @@ use pf_solvers::Registry;
 
 use super::options::{OutputArgs, at_least_one};
 use super::setup::Setup;
-use super::stats::spread_of;
-use crate::execute::runner::Results;
+use super::stats::{machines, spread_of};
+use crate::execute::runner::{Results, RunMode};
 use crate::output::dir::path_safe;
 use crate::render::publish;
 use crate::schema::SCHEMA_VERSION;
@@ -77,6 +77,9 @@ pub struct PerfArgs {
     /// binary; none: every case runs in this process and no peak memory is recorded).
     #[arg(skip)]
     pub exe: Option<PathBuf>,
+    /// Run, only plan (`pfbench plan`) or only collect (`pfbench collect`); not an option.
+    #[arg(skip)]
+    pub mode: RunMode,
 }
 
 /// What `perf` did.
@@ -152,6 +155,7 @@ pub fn perf(args: &PerfArgs, registry: &Arc<Registry>) -> Result<PerfOutcome> {
         force: args.force,
         resume: args.resume,
         quiet: args.quiet,
+        mode: args.mode.clone(),
     };
     let mut setup = Setup::open(&output, "perf", "perf", registry, args.exe.clone())?;
     let results = setup.runner.run(&plan(args, &scenes))?;
@@ -234,6 +238,8 @@ fn row_of(
     let n = first.fluid_particles.max(1) as f64;
     let peak = base.iter().filter_map(|t| t.peak_rss_mib).reduce(f64::max);
     let means: Vec<f64> = base.iter().map(|t| t.figures.mean_ms_per_step).collect();
+    let timed_on = machines(base.iter().chain(extra.into_iter().flatten()).copied());
+    let extra = extra.filter(|_| timed_on.len() <= 1);
     PerfRow {
         scene: first.scene_name.clone(),
         fluid_particles: first.fluid_particles,
@@ -254,20 +260,22 @@ fn row_of(
         bytes_per_fluid_particle: peak.map(|m| m * 1024.0 * 1024.0 / n),
         speedup_vs_1_thread: None,
         mean_ms_per_step_spread: Some(spread_of(&means)),
+        machines: timed_on,
     }
 }
 
-/// Fills each row's speed-up against the 1-thread row of its scene.
+/// Fills each row's speed-up against the 1-thread row of its scene, when both were timed on
+/// the same one machine.
 fn set_speedups(rows: &mut [PerfRow]) {
-    let single: Vec<(String, f64)> = rows
+    let single: Vec<(String, f64, Vec<String>)> = rows
         .iter()
         .filter(|r| r.threads == 1)
-        .map(|r| (r.scene.clone(), r.mean_ms_per_step))
+        .map(|r| (r.scene.clone(), r.mean_ms_per_step, r.machines.clone()))
         .collect();
     for row in rows.iter_mut() {
         row.speedup_vs_1_thread = single
             .iter()
-            .find(|(s, _)| *s == row.scene)
-            .map(|(_, one)| one / row.mean_ms_per_step);
+            .find(|(s, _, m)| *s == row.scene && *m == row.machines && m.len() <= 1)
+            .map(|(_, one, _)| one / row.mean_ms_per_step);
     }
 }

@@ -49,7 +49,8 @@ impl Setup {
         }
         let threads = output.thread_count();
         Ok(Self {
-            runner: Runner::new(&dir, output.quiet, child_exe, registry.clone()),
+            runner: Runner::new(&dir, output.quiet, child_exe, registry.clone())
+                .with_mode(output.mode.clone()),
             dir,
             threads,
             metadata: Metadata::collect(threads),

@@ -1,9 +1,10 @@
 //! Statistics of repeated trials: the median and a percentile bootstrap interval of it
 //! (docs/design.md §5), drawn from a fixed pseudo-random sequence so that the same values
-//! give the same interval on every machine.
+//! give the same interval on every machine; and the machines trials ran on.
 
 use pf_core::random::Sequence;
 
+use crate::schema::case::CaseSummary;
 use crate::schema::figures::median;
 use crate::schema::spread::Spread;
 
@@ -46,6 +47,16 @@ pub fn spread_of(values: &[f64]) -> Spread {
         ci_low: at(0.025),
         ci_high: at(0.975),
     }
+}
+
+/// The machines `summaries` ran on, `host (CPU model)`, sorted, each once.
+pub fn machines<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Vec<String> {
+    let mut all: Vec<String> = summaries
+        .map(|s| format!("{} ({})", s.machine.host, s.metadata.cpu))
+        .collect();
+    all.sort();
+    all.dedup();
+    all
 }
 
 #[cfg(test)]

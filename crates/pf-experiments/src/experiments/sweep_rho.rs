@@ -13,7 +13,7 @@ use pf_scenes::format::StopMeasureSpec;
 use super::options::{Grid, OutputArgs, at_least_one, parse_grid, parse_stop_measure};
 use super::rho::{argmin, with_param, with_rho_text};
 use super::setup::Setup;
-use super::stats::spread_of;
+use super::stats::{machines, spread_of};
 use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::render::publish;
@@ -78,6 +78,7 @@ pub fn point(value: f64, trials: &[&CaseSummary]) -> SweepPoint {
         figures: s.figures.clone(),
         timing: Some(Timing {
             mean_ms_per_step: spread_of(&means),
+            machines: machines(trials.iter().copied()),
         }),
     }
 }
@@ -200,11 +201,14 @@ fn collect(
             _ => f64::NAN,
         })
         .collect();
-    let best = argmin(&costs).map(|k| SweepBest {
-        value: points[k].value,
-        mean_ms_per_step: points[k].ms_per_step(),
-        outer_iterations_per_step: points[k].figures.outer_iterations_per_step,
-    });
+    let timed_on = machines(results.done.iter().map(|(_, s)| s));
+    let best = argmin(&costs)
+        .filter(|_| timed_on.len() <= 1)
+        .map(|k| SweepBest {
+            value: points[k].value,
+            mean_ms_per_step: points[k].ms_per_step(),
+            outer_iterations_per_step: points[k].figures.outer_iterations_per_step,
+        });
     let first = results.done.first().map(|(_, s)| s);
     SweepReport {
         schema_version: SCHEMA_VERSION,
@@ -220,6 +224,7 @@ fn collect(
         points,
         best,
         auto,
+        machines: timed_on,
         scene: first.map_or(serde_json::Value::Null, |s| s.scene.clone()),
     }
 }

@@ -135,6 +135,7 @@ pub fn validate(args: &ValidateArgs, registry: &Arc<Registry>) -> Result<Validat
     };
     let steps = steps_for(args.duration, &scene.time_step)?;
     let mut setup = Setup::open(&args.output, "validate", "spheric_test2", registry, None)?;
+    setup.runner.add_input(&record_file);
     let plan = plan(args, &radii, &solvers, steps, setup.threads);
     let results = setup.runner.run(&plan)?;
     if results.interrupted {

@@ -4,4 +4,5 @@
 pub mod dir;
 pub mod files;
 pub mod gauges_csv;
+pub mod inputs;
 pub mod steps_csv;

@@ -97,6 +97,10 @@ impl ReferenceConvergence {
 pub struct Timing {
     /// Mean ms per step (after warm-up) of each trial, and their spread.
     pub mean_ms_per_step: Spread,
+    /// The machines its trials ran on, `host (CPU model)`, sorted, each once (empty in
+    /// reports written before they were recorded: one machine).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub machines: Vec<String>,
 }
 
 /// One run of a comparison.
@@ -239,10 +243,26 @@ impl SceneResult {
             .min_by(|a, b| a.ms_per_step().total_cmp(&b.ms_per_step()))
     }
 
+    /// The machines the table's runs were timed on (more than one: no winner is declared).
+    pub fn machines(&self) -> Vec<&str> {
+        let mut all: Vec<&str> = self
+            .table_runs()
+            .filter_map(|r| r.timing.as_ref())
+            .flat_map(|t| t.machines.iter().map(String::as_str))
+            .collect();
+        all.sort_unstable();
+        all.dedup();
+        all
+    }
+
     /// The winner, or the runs tied with the fastest: an interval overlapping the fastest's;
-    /// neither when the fastest has one trial (one timing cannot be told from noise).
+    /// neither when the fastest has one trial (one timing cannot be told from noise) or when
+    /// the runs were timed on more than one machine (host or CPU model).
     pub fn ranking(&self) -> Ranking<'_> {
-        let best = self.fastest_artifact_free().filter(|b| b.trials() > 1);
+        let one_machine = self.machines().len() <= 1;
+        let best = self
+            .fastest_artifact_free()
+            .filter(|b| b.trials() > 1 && one_machine);
         let Some(best) = best else {
             return Ranking {
                 winner: None,

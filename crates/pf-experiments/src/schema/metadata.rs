@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Where and how a result was produced.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Metadata {
     /// `git rev-parse HEAD` at build time (`-dirty` when the tree had changes).
     pub commit: String,

@@ -58,6 +58,11 @@ pub struct PerfRow {
     /// The trials' mean ms per step and their spread (none in version 0 reports).
     #[serde(default)]
     pub mean_ms_per_step_spread: Option<Spread>,
+    /// The machines its trials ran on, `host (CPU model)` (empty in reports written before
+    /// they were recorded); the speed-up and the extra-pass cost are left out when the runs
+    /// they compare were timed on different machines.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub machines: Vec<String>,
 }
 
 /// A case that did not give figures.

@@ -9,6 +9,7 @@ use pf_scenes::Scene;
 use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
 use serde::{Deserialize, Serialize};
 
+use super::metadata::Metadata;
 use super::real;
 
 /// Where a case's scene comes from.
@@ -181,6 +182,20 @@ pub struct Case {
     pub task: Task,
 }
 
+/// How `pfbench plan` made a plan (docs/design.md §7.4): what `pfbench collect` parses again
+/// to write the report, and the build every `pfbench work` of it must be.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanOrigin {
+    /// The experiment's command line after `pfbench plan`, its thread count written out.
+    pub invocation: Vec<String>,
+    /// The binary that planned it: commit, version, compiler, profile and flags (its machine
+    /// and date too).
+    pub built_by: Metadata,
+    /// The input files copied into `inputs/` (scenes, meshes, records), as the plan names
+    /// them; work and collect run with `inputs/` as their working directory.
+    pub inputs: Vec<PathBuf>,
+}
+
 /// `plan.json`: an experiment's cases, in the order they run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
@@ -190,6 +205,9 @@ pub struct Plan {
     pub experiment: String,
     /// The cases.
     pub cases: Vec<Case>,
+    /// Written by `pfbench plan` only: a plan run elsewhere by `pfbench work`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<PlanOrigin>,
 }
 
 impl Plan {
@@ -199,6 +217,7 @@ impl Plan {
             schema_version: super::SCHEMA_VERSION,
             experiment: experiment.to_string(),
             cases,
+            origin: None,
         }
     }
 

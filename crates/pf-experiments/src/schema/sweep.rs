@@ -80,8 +80,13 @@ pub struct SweepReport {
     pub repeat: usize,
     /// Every value, in order.
     pub points: Vec<SweepPoint>,
-    /// The completed run with the smallest mean ms per step.
+    /// The completed run with the smallest mean ms per step (none when the runs were timed
+    /// on more than one machine).
     pub best: Option<SweepBest>,
+    /// The machines its runs were timed on, `host (CPU model)` (empty in reports written
+    /// before they were recorded).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub machines: Vec<String>,
     /// The same solver with `rho=auto` (the online estimate), for comparison (rho sweeps
     /// only).
     pub auto: Option<SweepPoint>,

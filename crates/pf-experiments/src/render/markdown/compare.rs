@@ -140,6 +140,22 @@ fn trials_text(report: &CompareReport) -> String {
 }
 
 /// Per scene: the table's stop rule and how well the reference converged.
+/// A line for each scene whose runs were timed on more than one machine: no winner.
+fn machine_lines(s: &mut String, report: &CompareReport) {
+    for scene in &report.scenes {
+        let machines = scene.machines();
+        if machines.len() > 1 {
+            let _ = writeln!(
+                s,
+                "\n{}: the runs were timed on {} machines ({}), so no winner or tie is marked: timings from different hosts or CPU models are not compared.",
+                scene.name,
+                machines.len(),
+                machines.join("; ")
+            );
+        }
+    }
+}
+
 fn reference_lines(s: &mut String, report: &CompareReport) {
     for scene in &report.scenes {
         let Some(r) = &scene.reference else {
@@ -242,6 +258,7 @@ pub fn table_markdown(report: &CompareReport) -> String {
     s.push_str(&table1_markdown(report));
     s.push_str(&legend(report));
     s.push('\n');
+    machine_lines(&mut s, report);
     reference_lines(&mut s, report);
     let _ = writeln!(s, "\n## Every run\n");
     if report.duration_s.is_some() {

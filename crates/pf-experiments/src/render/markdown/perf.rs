@@ -56,6 +56,21 @@ pub fn perf_markdown(report: &PerfReport) -> String {
             opt(r.speedup_vs_1_thread, 2)
         );
     }
+    let mut timed_on: Vec<&str> = report
+        .rows
+        .iter()
+        .flat_map(|r| r.machines.iter().map(String::as_str))
+        .collect();
+    timed_on.sort_unstable();
+    timed_on.dedup();
+    if timed_on.len() > 1 {
+        let _ = writeln!(
+            s,
+            "\nTimed on {} machines ({}): a speed-up or an extra-pass cost is given only between runs of one machine.",
+            timed_on.len(),
+            timed_on.join("; ")
+        );
+    }
     for f in &report.failures {
         let _ = writeln!(
             s,

@@ -29,6 +29,14 @@ pub fn sweep_text(report: &SweepReport) -> String {
                 b.value, b.mean_ms_per_step, b.outer_iterations_per_step
             );
         }
+        None if report.machines.len() > 1 => {
+            let _ = writeln!(
+                s,
+                "timed on {} machines ({}): no best {name} is declared across hosts or CPU models\n",
+                report.machines.len(),
+                report.machines.join("; ")
+            );
+        }
         None => {
             let _ = writeln!(s, "no run completed; no best {name}\n");
         }

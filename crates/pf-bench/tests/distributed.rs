@@ -1,0 +1,258 @@
+//! `pfbench plan`, `work` and `collect` as a cluster user runs them: a planned compare, run
+//! in shards from another working directory, collects the report the single-machine command
+//! writes; lost cases are listed and redone; timings from two machines crown no winner.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The workspace root: planned inputs must be relative paths below the working directory.
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn pfbench_in(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pfbench"))
+        .current_dir(cwd)
+        .args(args)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .envs(env.iter().copied())
+        .output()
+        .expect("pfbench runs")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A small compare: two solvers, two trials, a reference; `--out` last.
+fn compare_args(out: &Path) -> Vec<String> {
+    let mut a: Vec<String> = [
+        "compare",
+        "bench-scenes/dam_break_small.json",
+        "--solvers",
+        "jacobi-1,chebyshev",
+        "--steps",
+        "3",
+        "--tau",
+        "1e-2",
+        "--warmup",
+        "0",
+        "--repeat",
+        "2",
+        "--threads",
+        "1",
+        "--quiet",
+    ]
+    .map(String::from)
+    .to_vec();
+    a.extend(["--out".to_string(), out.display().to_string()]);
+    a
+}
+
+fn strs(a: &[String]) -> Vec<&str> {
+    a.iter().map(String::as_str).collect()
+}
+
+/// Every run of a table.json as (solver, tau, trials, outer iterations per step, density
+/// error): what must not depend on where the cases ran.
+fn runs(report: &serde_json::Value) -> Vec<(String, String, usize, String, String)> {
+    let scene = &report["scenes"][0];
+    let mut all: Vec<&serde_json::Value> = scene["runs"].as_array().unwrap().iter().collect();
+    all.push(&scene["reference"]);
+    all.iter()
+        .map(|r| {
+            let trials = r["timing"]["mean_ms_per_step"]["values"]
+                .as_array()
+                .map_or(0, Vec::len);
+            (
+                r["solver"]["spec"].to_string(),
+                r["tau"].to_string(),
+                trials,
+                r["figures"]["outer_iterations_per_step"].to_string(),
+                r["figures"]["density_error_mean"].to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_planned_compare_run_in_shards_collects_the_single_machine_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (single, planned) = (tmp.path().join("single"), tmp.path().join("planned"));
+    let o = pfbench_in(&root(), &strs(&compare_args(&single)), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+
+    let mut plan_args = vec!["plan".to_string()];
+    plan_args.extend(compare_args(&planned));
+    let o = pfbench_in(&root(), &strs(&plan_args), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("planned 5 cases"), "{}", text(&o));
+    let plan = json(&planned.join("plan.json"));
+    assert_eq!(plan["cases"].as_array().unwrap().len(), 5);
+    assert_eq!(plan["origin"]["invocation"][0], "compare");
+    assert!(
+        planned
+            .join("inputs/bench-scenes/dam_break_small.json")
+            .is_file()
+    );
+    assert!(!planned.join("table.json").exists(), "plan runs nothing");
+
+    // The shards run from elsewhere: the plan reads its copied inputs.
+    let dir = planned.display().to_string();
+    let o = pfbench_in(tmp.path(), &["work", &dir, "--shard", "2/2", "-q"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let early = pfbench_in(tmp.path(), &["collect", &dir], &[]);
+    assert!(!early.status.success());
+    assert!(
+        text(&early).contains("not complete") && text(&early).contains("--missing"),
+        "{}",
+        text(&early)
+    );
+    let o = pfbench_in(tmp.path(), &["work", &dir, "--shard", "1/2", "-q"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let o = pfbench_in(tmp.path(), &["collect", &dir], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+
+    let (a, b) = (
+        json(&single.join("table.json")),
+        json(&planned.join("table.json")),
+    );
+    assert_eq!(runs(&a), runs(&b), "the same cases give the same figures");
+    for file in ["table.md", "table.csv", "index.html"] {
+        assert!(planned.join(file).is_file(), "{file}");
+    }
+}
+
+#[test]
+fn lost_cases_are_listed_and_redone_and_two_machines_crown_no_winner() {
+    let tmp = tempfile::tempdir().unwrap();
+    let planned = tmp.path().join("planned");
+    let mut plan_args = vec!["plan".to_string()];
+    plan_args.extend(compare_args(&planned));
+    assert!(pfbench_in(&root(), &strs(&plan_args), &[]).status.success());
+    let dir = planned.display().to_string();
+    let o = pfbench_in(tmp.path(), &["work", &dir, "-q"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+
+    // A task killed mid-case leaves a partial directory and no result.
+    let lost = "dam_break_small-chebyshev-tau1e-2-r1";
+    let cases = planned.join("cases");
+    std::fs::rename(cases.join(lost), cases.join(format!("{lost}.partial"))).unwrap();
+    let o = pfbench_in(tmp.path(), &["work", &dir, "--missing", "-q"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains(&format!("not complete (1): {lost}")),
+        "{}",
+        text(&o)
+    );
+    assert!(cases.join(lost).join("summary.json").is_file());
+    assert!(!cases.join(format!("{lost}.partial")).exists());
+
+    // Each trial of jacobi-1 on a host of its own: no bold, no tie.
+    let summary = cases.join("dam_break_small-jacobi-1-tau1e-2-r1/summary.json");
+    let mut s = json(&summary);
+    s["machine"]["host"] = "another-node".into();
+    std::fs::write(&summary, serde_json::to_string(&s).unwrap()).unwrap();
+    let o = pfbench_in(tmp.path(), &["collect", &dir], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let md = std::fs::read_to_string(planned.join("table.md")).unwrap();
+    assert!(md.contains("timed on 2 machines"), "{md}");
+    let row = md.lines().find(|l| l.starts_with("| jacobi-1 |")).unwrap();
+    let other = md.lines().find(|l| l.starts_with("| chebyshev |")).unwrap();
+    for line in [row, other] {
+        assert!(!line.contains("**") && !line.contains('≈'), "{md}");
+    }
+}
+
+#[test]
+fn array_tasks_take_their_group_from_slurm_and_bad_plans_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let planned = tmp.path().join("planned");
+    let dir = planned.display().to_string();
+    let mut plan_args = vec!["plan".to_string()];
+    plan_args.extend(compare_args(&planned));
+    assert!(pfbench_in(&root(), &strs(&plan_args), &[]).status.success());
+
+    let groups = pfbench_in(tmp.path(), &["work", &dir, "--groups"], &[]);
+    let table = text(&groups);
+    assert_eq!(
+        table.lines().filter(|l| !l.starts_with('#')).count(),
+        2,
+        "{table}"
+    );
+    let unset = pfbench_in(tmp.path(), &["work", &dir, "--array"], &[]);
+    assert!(
+        text(&unset).contains("SLURM_ARRAY_TASK_ID"),
+        "{}",
+        text(&unset)
+    );
+    let beyond = pfbench_in(
+        tmp.path(),
+        &["work", &dir, "--array"],
+        &[("SLURM_ARRAY_TASK_ID", "2")],
+    );
+    assert!(!beyond.status.success() && text(&beyond).contains("2 groups"));
+    let o = pfbench_in(
+        tmp.path(),
+        &["work", &dir, "--array", "-q"],
+        &[("SLURM_ARRAY_TASK_ID", "0")],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        planned
+            .join("cases/dam_break_small-reference/summary.json")
+            .is_file()
+    );
+    assert!(
+        !planned
+            .join("cases/dam_break_small-jacobi-1-tau1e-2-r0")
+            .exists()
+    );
+
+    let other = tmp.path().join("other");
+    let refused = [
+        (
+            vec!["plan", "tune-rho", "x.json", "--out", "o"],
+            "cannot be planned ahead",
+        ),
+        (
+            vec!["plan", "compare", "bench-scenes/dam_break_small.json"],
+            "--out DIR",
+        ),
+    ];
+    for (args, expected) in refused {
+        let o = pfbench_in(&root(), &args, &[]);
+        assert!(
+            !o.status.success() && text(&o).contains(expected),
+            "{}",
+            text(&o)
+        );
+    }
+    let absolute = root().join("bench-scenes/dam_break_small.json");
+    let o = pfbench_in(
+        &root(),
+        &[
+            "plan",
+            "compare",
+            absolute.to_str().unwrap(),
+            "--out",
+            other.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("dam_break_small.json")
+            && text(&o).contains("below the working directory"),
+        "{}",
+        text(&o)
+    );
+}
