@@ -15,5 +15,5 @@ perf record -F 999 --call-graph dwarf,16384 -o "$data/perf.data" \
     ./target/release/pfbench run "$scene" --passes 3 --steps "$steps" --threads "$threads" \
     --out "$data/run" --force --quiet 2> "$data/record.log"
 perf script -i "$data/perf.data" --inline --full-source-path -F ip,sym,srcline 2>/dev/null |
-    python3 scripts/profile-attribute.py 12
+    python3 scripts/profile-attribute.py ${LINES_SHOWN:-12}
 rm -rf "$data"

@@ -7,6 +7,7 @@
 
 use rayon::prelude::*;
 
+use crate::density::DensitySum;
 #[cfg(test)]
 use crate::neighbours::Csr;
 use crate::neighbours::Neighbours;
@@ -147,19 +148,13 @@ impl ConstraintSet<'_> {
         boundary: &[u32],
         neighbour: impl Fn(usize, usize) -> Vec3,
     ) -> f64 {
-        let fluid_sum: f64 = fluid
-            .iter()
-            .enumerate()
-            .map(|(k, &j)| self.kernel.w((pi - neighbour(k, j as usize)).norm()))
-            .sum();
-        let boundary_sum: f64 = boundary
-            .iter()
-            .map(|&b| {
-                let b = b as usize;
-                self.psi[b] * self.kernel.w((pi - self.boundary_x[b]).norm())
-            })
-            .sum();
-        self.mass * (self.kernel.w_zero() + fluid_sum) + boundary_sum
+        let sum = DensitySum {
+            kernel: self.kernel,
+            mass: self.mass,
+            boundary_x: self.boundary_x,
+            psi: self.psi,
+        };
+        sum.at(pi, fluid, boundary, neighbour)
     }
 
     /// Projects constraint `i`: returns the displacement of i, or `None` when the constraint

@@ -6,6 +6,62 @@ use rayon::prelude::*;
 use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::{CubicSpline, Vec3};
 
+/// Neighbours whose kernel values are computed together in a density sum.
+const BATCH: usize = 64;
+
+/// What a density sum reads besides the neighbour lists: the kernel, the fluid mass and
+/// the boundary with its weights.
+pub struct DensitySum<'a> {
+    /// The kernel.
+    pub kernel: &'a CubicSpline,
+    /// Fluid particle mass.
+    pub mass: f64,
+    /// Boundary positions.
+    pub boundary_x: &'a [Vec3],
+    /// Boundary Akinci weights.
+    pub psi: &'a [f64],
+}
+
+impl DensitySum<'_> {
+    /// `rho` at `pi` (docs/design.md §2.3) with the fluid neighbours `fluid`, the k-th of them
+    /// (particle j) at `position(k, j)`, and the boundary neighbours `boundary`. In batches:
+    /// the squared distances of a batch, then their kernel values on SIMD lanes
+    /// ([`CubicSpline::w_of_squared`]), then the sum, in neighbour order as one loop would.
+    #[inline]
+    pub fn at(
+        &self,
+        pi: &Vec3,
+        fluid: &[u32],
+        boundary: &[u32],
+        position: impl Fn(usize, usize) -> Vec3,
+    ) -> f64 {
+        let mut batch = [0.0; BATCH];
+        let mut fluid_sum = 0.0;
+        for (c, rows) in fluid.chunks(BATCH).enumerate() {
+            let values = &mut batch[..rows.len()];
+            for (k, (&j, v)) in rows.iter().zip(values.iter_mut()).enumerate() {
+                *v = (pi - position(c * BATCH + k, j as usize)).norm_squared();
+            }
+            self.kernel.w_of_squared(values);
+            for &w in values.iter() {
+                fluid_sum += w;
+            }
+        }
+        let mut boundary_sum = 0.0;
+        for rows in boundary.chunks(BATCH) {
+            let values = &mut batch[..rows.len()];
+            for (&b, v) in rows.iter().zip(values.iter_mut()) {
+                *v = (pi - self.boundary_x[b as usize]).norm_squared();
+            }
+            self.kernel.w_of_squared(values);
+            for (&b, &w) in rows.iter().zip(values.iter()) {
+                boundary_sum += self.psi[b as usize] * w;
+            }
+        }
+        self.mass * (self.kernel.w_zero() + fluid_sum) + boundary_sum
+    }
+}
+
 /// Density of fluid particle `i` at positions `x`, from its fixed neighbourhood.
 #[inline]
 pub fn density_of(
@@ -17,20 +73,18 @@ pub fn density_of(
     psi: &[f64],
     kernel: &CubicSpline,
 ) -> f64 {
-    let xi = x[i];
-    let fluid: f64 = neighbours
-        .fluid
-        .row(i)
-        .iter()
-        .map(|&j| kernel.w((xi - x[j as usize]).norm()))
-        .sum();
-    let boundary: f64 = neighbours
-        .boundary
-        .row(i)
-        .iter()
-        .map(|&b| psi[b as usize] * kernel.w((xi - boundary_x[b as usize]).norm()))
-        .sum();
-    mass * (kernel.w_zero() + fluid) + boundary
+    let sum = DensitySum {
+        kernel,
+        mass,
+        boundary_x,
+        psi,
+    };
+    sum.at(
+        &x[i],
+        neighbours.fluid.row(i),
+        neighbours.boundary.row(i),
+        |_, j| x[j],
+    )
 }
 
 /// Densities of all fluid particles into `out`.

@@ -36,17 +36,24 @@ impl CubicSpline {
         self.k
     }
 
-    /// `W(|x| = r)`.
+    /// `W(|x| = r)`, branch-free: `W = k (2a^3 - c^3)` with `a = max(1 - q, 0)` and
+    /// `c = max(1 - 2q, 0)` is both pieces of the spline at once (docs/design.md eq. 2.2).
+    /// The nearest neighbours of a lattice sit at `q = 1/2`, where a branch on the piece is a
+    /// coin toss for the predictor.
     #[inline]
     pub fn w(&self, r: f64) -> f64 {
         let q = r * self.inv_support;
-        if q <= 0.5 {
-            self.k * (6.0 * q * q * (q - 1.0) + 1.0)
-        } else if q <= 1.0 {
-            let a = 1.0 - q;
-            2.0 * self.k * a * a * a
-        } else {
-            0.0
+        let a = (1.0 - q).max(0.0);
+        let c = (1.0 - 2.0 * q).max(0.0);
+        self.k * (2.0 * a * a * a - c * c * c)
+    }
+
+    /// Replaces every squared distance `r^2` of `values` by `W(r)`: one loop with no
+    /// reduction and no branch, which the compiler runs on SIMD lanes (square root included).
+    #[inline]
+    pub fn w_of_squared(&self, values: &mut [f64]) {
+        for v in values {
+            *v = self.w(v.sqrt());
         }
     }
 
@@ -56,28 +63,19 @@ impl CubicSpline {
         self.value_and_grad(x).1
     }
 
-    /// `W(x)` and `grad W(x)` from one distance evaluation (both are needed by the local step).
+    /// `W(x)` and `grad W(x)` from one distance evaluation (both are needed by the local step),
+    /// branch-free as [`CubicSpline::w`]: `dW/dr = l (c^2 - a^2)`, `l = 6k/H`.
     #[inline]
     pub fn value_and_grad(&self, x: &Vec3) -> (f64, Vec3) {
-        let r2 = x.norm_squared();
-        if r2 > self.support * self.support {
-            return (0.0, Vec3::zeros());
-        }
-        let r = r2.sqrt();
+        let r = x.norm();
         let q = r * self.inv_support;
+        let a = (1.0 - q).max(0.0);
+        let c = (1.0 - 2.0 * q).max(0.0);
+        let w = self.k * (2.0 * a * a * a - c * c * c);
         if r <= 1e-9 * self.support {
-            return (self.w(r), Vec3::zeros());
+            return (w, Vec3::zeros());
         }
-        // dW/dr = l (3q^2 - 2q) on the inner half, -l (1-q)^2 on the outer half.
-        let (w, dwdr) = if q <= 0.5 {
-            (
-                self.k * (6.0 * q * q * (q - 1.0) + 1.0),
-                self.l * q * (3.0 * q - 2.0),
-            )
-        } else {
-            let a = 1.0 - q;
-            (2.0 * self.k * a * a * a, -self.l * a * a)
-        };
+        let dwdr = self.l * (c * c - a * a);
         (w, x * (dwdr / r))
     }
 }
@@ -99,6 +97,45 @@ mod tests {
         }
         let integral = s * dr / 3.0;
         assert!((integral - 1.0).abs() < 1e-6, "integral {integral}");
+    }
+
+    /// The branch-free form is the piecewise spline of eq. (2.2) and (2.3), written out here
+    /// piece by piece, to round-off on every piece and at the joints.
+    #[test]
+    fn branch_free_kernel_is_the_piecewise_spline() {
+        let h = 0.1;
+        let k = CubicSpline::new(h);
+        let kk = 8.0 / (std::f64::consts::PI * h * h * h);
+        let spline = |q: f64| -> (f64, f64) {
+            if q <= 0.5 {
+                (
+                    kk * (6.0 * q * q * q - 6.0 * q * q + 1.0),
+                    6.0 * kk / h * (3.0 * q * q - 2.0 * q),
+                )
+            } else if q <= 1.0 {
+                (
+                    2.0 * kk * (1.0 - q).powi(3),
+                    -6.0 * kk / h * (1.0 - q).powi(2),
+                )
+            } else {
+                (0.0, 0.0)
+            }
+        };
+        for n in 1..=1200 {
+            let q = n as f64 / 1000.0;
+            let (w_exact, dw_exact) = spline(q);
+            let x = Vec3::new(0.6, -0.48, 0.64) * (q * h);
+            let (value, grad) = k.value_and_grad(&x);
+            assert!((value - w_exact).abs() <= 1e-13 * kk, "W at q = {q}");
+            let dwdr = grad.dot(&x) / (q * h);
+            assert!(
+                (dwdr - dw_exact).abs() <= 1e-12 * kk / h,
+                "dW/dr at q = {q}"
+            );
+            let mut squared = [(q * h) * (q * h)];
+            k.w_of_squared(&mut squared);
+            assert_eq!(squared[0], k.w(q * h));
+        }
     }
 
     #[test]
