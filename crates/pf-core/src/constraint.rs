@@ -45,8 +45,11 @@ pub struct LocalProjection {
 /// follow the number of active constraints, not the number of neighbour pairs.
 #[derive(Clone, Debug, Default)]
 pub struct Projections {
-    /// Displacement of each constraint's own particle; `None` for an inactive constraint.
-    pub(crate) own: Vec<Option<Vec3>>,
+    /// Displacement of each constraint's own particle (zero for an inactive constraint).
+    own: Vec<Vec3>,
+    /// Whether each constraint is active: a dense flag array, so that a gather over the
+    /// constraints of a particle reads a few cache lines instead of every constraint's move.
+    active: Vec<bool>,
     /// Where each active constraint's neighbour moves start in its chunk's buffer.
     start: Vec<u32>,
     /// The neighbour moves of the active constraints of each chunk.
@@ -61,7 +64,8 @@ impl Projections {
         let mut out = Self {
             start: vec![0; own.len()],
             moves: vec![Vec::new(); own.len().div_ceil(ROW_CHUNK)],
-            own,
+            active: own.iter().map(Option::is_some).collect(),
+            own: own.iter().map(|o| o.unwrap_or_else(Vec3::zeros)).collect(),
         };
         for i in 0..out.own.len() {
             if !out.active(i) {
@@ -77,13 +81,13 @@ impl Projections {
     /// Whether constraint `i` moved its particles.
     #[inline]
     pub fn active(&self, i: usize) -> bool {
-        self.own[i].is_some()
+        self.active[i]
     }
 
     /// `P_i[i] - X_i`.
     #[inline]
     pub fn own_move(&self, i: usize) -> Vec3 {
-        self.own[i].unwrap_or_else(Vec3::zeros)
+        self.own[i]
     }
 
     /// `P_i[j] - X_j` for the k-th fluid neighbour j of the active constraint `i`.
@@ -121,19 +125,24 @@ impl ConstraintSet<'_> {
     /// `ROW_CHUNK` constraints, each appending to its own buffer.
     pub fn project(&self, params: &LocalProjection, x: &[Vec3], out: &mut Projections) {
         let n = x.len();
-        out.own.resize(n, None);
+        out.own.resize(n, Vec3::zeros());
+        out.active.resize(n, false);
         out.start.resize(n, 0);
         out.moves.resize_with(n.div_ceil(ROW_CHUNK), Vec::new);
         out.own
             .par_chunks_mut(ROW_CHUNK)
+            .zip(out.active.par_chunks_mut(ROW_CHUNK))
             .zip(out.start.par_chunks_mut(ROW_CHUNK))
             .zip(out.moves.par_iter_mut())
             .enumerate()
-            .for_each_init(Vec::new, |grad, (c, ((own, start), moves))| {
+            .for_each_init(Vec::new, |grad, (c, (((own, active), start), moves))| {
                 moves.clear();
-                for (k, (own, start)) in own.iter_mut().zip(start).enumerate() {
+                let rows = own.iter_mut().zip(active).zip(start);
+                for (k, ((own, active), start)) in rows.enumerate() {
                     *start = moves.len() as u32;
-                    *own = self.project_one(params, c * ROW_CHUNK + k, x, moves, grad);
+                    let moved = self.project_one(params, c * ROW_CHUNK + k, x, moves, grad);
+                    *active = moved.is_some();
+                    *own = moved.unwrap_or_else(Vec3::zeros);
                 }
             });
     }

@@ -180,8 +180,8 @@ impl<'a> GlobalSystem<'a> {
         out.clear();
         out.par_extend((0..x.len()).into_par_iter().map(|i| {
             let mut sum = x[i] + nb.fluid.row(i).iter().map(|&k| x[k as usize]).sum::<Vec3>();
-            if let Some((p, own)) = extra.and_then(|p| p.own[i].map(|own| (p, own))) {
-                sum += own + p.neighbour_moves(i, nb.fluid.count(i)).iter().sum::<Vec3>();
+            if let Some(p) = extra.filter(|p| p.active(i)) {
+                sum += p.own_move(i) + p.neighbour_moves(i, nb.fluid.count(i)).iter().sum::<Vec3>();
             }
             sum * self.buffers.inv_members[i]
         }));
@@ -242,10 +242,10 @@ impl<'a> GlobalSystem<'a> {
             let from_neighbours: Vec3 = nb
                 .fluid
                 .range(j)
-                .filter_map(|e| {
+                .filter(|&e| proj.active(nb.fluid.indices[e] as usize))
+                .map(|e| {
                     let i = nb.fluid.indices[e] as usize;
-                    let k = (nb.mirror[e] - nb.fluid.offsets[i]) as usize;
-                    proj.active(i).then(|| proj.neighbour_move(i, k))
+                    proj.neighbour_move(i, (nb.mirror[e] - nb.fluid.offsets[i]) as usize)
                 })
                 .sum();
             x[j] * nb.constraints_of(j) as f64 + proj.own_move(j) + from_neighbours
