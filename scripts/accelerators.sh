@@ -23,8 +23,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # BIN=path runs a binary built before (a copy outside target/, so that later builds do not
 # change it mid-run); default: build this checkout's.
-bin=${BIN:-./target/release/pfbench}
-[ -n "${BIN:-}" ] || cargo build --release -p pf-bench
+source scripts/lib/pfbench.sh
 out=results/accelerators
 stop_on=${STOP_ON:-increment}
 runs=$out
@@ -39,14 +38,14 @@ for stage in $stages; do
   case $stage in
   sweeps)
     for s in "${scenes[@]}"; do
-      $bin sweep-rho "bench-scenes/$s.json" --values 0.77:0.98:0.03 --steps 80 --threads 2 \
+      experiment sweep-rho "bench-scenes/$s.json" --values 0.77:0.98:0.03 --steps 80 --threads 2 \
         --out "$out/rho_$s" --force --quiet
     done ;;
   table)
     best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
     for i in "${!scenes[@]}"; do
       s=${scenes[$i]}
-      $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
+      experiment compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
         --tau "${TAUS:-1e-3,3e-3,1e-2}" --steps 80 --time-step fixed:0.002 --repeat "$([ "$i" -lt 2 ] && echo 3 || echo 1)" \
         --threads 2 --stop-on "$stop_on" --out "$runs/table/$s" --resume --quiet
     done ;;
@@ -54,18 +53,18 @@ for stage in $stages; do
     best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
     for i in ${WHOLE:-0 1}; do
       s=${scenes[$i]}
-      $bin compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
+      experiment compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
         --tau 1e-3 --duration 2 --time-step fixed:0.002 --repeat 1 --threads 2 \
         --reference none --stop-on "$stop_on" --out "$runs/whole/$s" --resume --quiet
     done ;;
   centered)
-    $bin compare bench-scenes/dam_break_30k.json --formulation centered \
+    experiment compare bench-scenes/dam_break_30k.json --formulation centered \
       --solvers "jacobi-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson,cg:precond=jacobi,cg:precond=jacobi+chebyshev:rho=adaptive,cg:precond=jacobi+anderson" \
       --reference jacobi-1 --tau 1e-3 --steps 80 --repeat 1 --threads 2 --stop-on "$stop_on" --out "$runs/centered" --resume --quiet ;;
   params)
-    $bin sweep-rho bench-scenes/dam_break_88k.json --solver jacobi-1+anderson --param m \
+    experiment sweep-rho bench-scenes/dam_break_88k.json --solver jacobi-1+anderson --param m \
       --values 1:10:1 --steps 80 --threads 2 --out "$out/anderson_m" --force --quiet
-    $bin sweep-rho bench-scenes/dam_break_88k.json --solver chebyshev:rho=adaptive --param gate \
+    experiment sweep-rho bench-scenes/dam_break_88k.json --solver chebyshev:rho=adaptive --param gate \
       --values 0:6:1 --steps 80 --threads 2 --out "$out/adaptive_gate" --force --quiet ;;
   *) echo "unknown stage '$stage'" >&2; exit 2 ;;
   esac

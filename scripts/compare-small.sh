@@ -4,5 +4,5 @@
 # On a 2-core machine: about a minute.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
-./target/release/pfbench compare --threads 2 --out results/compare_small --force --quiet
+source scripts/lib/pfbench.sh
+experiment compare --threads 2 --out results/compare_small --force --quiet

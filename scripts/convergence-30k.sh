@@ -8,8 +8,8 @@
 # On a 2-core machine: about 5 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
-./target/release/pfbench convergence bench-scenes/dam_break_30k.json --step 60 --threads 2 \
+source scripts/lib/pfbench.sh
+experiment convergence bench-scenes/dam_break_30k.json --step 60 --threads 2 \
   --iterations 200 --out results/convergence_30k --force --quiet
-./target/release/pfbench convergence bench-scenes/dam_break_30k.json --step 60 --threads 2 \
+experiment convergence bench-scenes/dam_break_30k.json --step 60 --threads 2 \
   --iterations 200 --relaxation none --out results/convergence_30k_none --force --quiet

@@ -4,10 +4,10 @@
 # results/dam_break_30k-threads/threads-N/{steps.csv,summary.json}. About 30 s on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
+source scripts/lib/pfbench.sh
 out=results/dam_break_30k-threads
 mkdir -p "$out"
 for t in 1 2; do
-  ./target/release/pfbench run bench-scenes/dam_break_30k.json --solver diagonal \
+  single run bench-scenes/dam_break_30k.json --solver diagonal \
     --steps 80 --threads "$t" --out "$out/threads-$t" --force
 done

@@ -6,21 +6,20 @@
 # PNGs; the frames stay in results/runs/, which git ignores). About 60 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
-bin=./target/release/pfbench
+source scripts/lib/pfbench.sh
 out=results/paper_scenes
 mkdir -p "$out"
 for solver in chebyshev diagonal; do
-  $bin run bench-scenes/obstacle_298k.json --solver "$solver" --steps 80 --threads 2 \
+  single run bench-scenes/obstacle_298k.json --solver "$solver" --steps 80 --threads 2 \
     --out "$out/obstacle_298k-$solver" --force --quiet
 done
 for spec in "dam_break_30k 500 1s" "dam_break_88k 500 1s" "double_dam_break_128k 150 0.3s" \
   "obstacle_298k 150 0.3s"; do
   set -- $spec
   run=results/runs/one-second/$1
-  $bin run "bench-scenes/$1.json" --solver chebyshev --steps "$2" --threads 2 \
+  single run "bench-scenes/$1.json" --solver chebyshev --steps "$2" --threads 2 \
     --frames "$2" --out "$run" --force --quiet
-  $bin snapshot "$run" --frame "$2" --view iso --out "$out/$1-$3-iso.png"
-  $bin snapshot "bench-scenes/$1.json" --view iso --out "$out/$1-0s-iso.png"
+  "$bin" snapshot "$run" --frame "$2" --view iso --out "$out/$1-$3-iso.png"
+  "$bin" snapshot "bench-scenes/$1.json" --view iso --out "$out/$1-0s-iso.png"
   cp "$run/summary.json" "$out/$1-$3-summary.json"
 done

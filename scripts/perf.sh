@@ -6,5 +6,5 @@
 # idle machine. On a 2-core machine: about 10 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
-./target/release/pfbench perf --out results/perf --force
+source scripts/lib/pfbench.sh
+experiment perf --out results/perf --force

@@ -10,11 +10,11 @@
 # the 128k and 298k scenes with one trial add about 12 and 23 minutes (35 measured).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
+source scripts/lib/pfbench.sh
 scenes=${SCENES:-"dam_break_30k dam_break_88k double_dam_break_128k obstacle_298k"}
 repeat=${REPEAT:-$([ -z "${SCENES:-}" ] && echo 3,3,1,1 || echo 3)}
 files=()
 for s in $scenes; do files+=("bench-scenes/$s.json"); done
-./target/release/pfbench compare "${files[@]}" --tau 1e-3,3e-3,1e-2 --steps 80 \
+experiment compare "${files[@]}" --tau 1e-3,3e-3,1e-2 --steps 80 \
   --time-step fixed:0.002 --repeat "$repeat" --threads 2 \
   --out "${OUT:-results/table1}" --force

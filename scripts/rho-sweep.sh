@@ -7,12 +7,12 @@
 # On a 2-core machine: about 17 minutes (44 runs of 80 steps at ~0.2 s, then the search).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
+source scripts/lib/pfbench.sh
 out=results/rho_sweep_88k
-./target/release/pfbench sweep-rho bench-scenes/dam_break_88k.json --rho 0.80:0.99:0.01 \
+experiment sweep-rho bench-scenes/dam_break_88k.json --rho 0.80:0.99:0.01 \
   --steps 80 --threads 2 --out "$out" --force
-./target/release/pfbench tune-rho bench-scenes/dam_break_88k.json --threads 2 --quiet \
+single tune-rho bench-scenes/dam_break_88k.json --threads 2 --quiet \
   --out "$out/tune-rho" --force \
   | tee "$out/tune-rho.txt"
-./target/release/pfbench sweep-rho bench-scenes/dam_break_88k.json --rho 0.30:0.99:0.03 \
+experiment sweep-rho bench-scenes/dam_break_88k.json --rho 0.30:0.99:0.03 \
   --steps 80 --threads 2 --out results/rho_sweep_88k_wide --force

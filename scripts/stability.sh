@@ -5,5 +5,5 @@
 # On a 2-core machine: about 5 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -p pf-bench
-./target/release/pfbench stability --threads 2 --out results/stability --force --quiet
+source scripts/lib/pfbench.sh
+experiment stability --threads 2 --out results/stability --force --quiet

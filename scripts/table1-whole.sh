@@ -18,14 +18,11 @@
 # about 3 times that.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ -z "${BIN:-}" ]; then
-  cargo build --release -p pf-bench
-  BIN=./target/release/pfbench
-fi
+source scripts/lib/pfbench.sh
 for s in ${SCENES:-dam_break_30k dam_break_88k}; do
   for control in ${CONTROLS:-fixed:0.002 cfl}; do
     name=$([ "$control" = cfl ] && echo cfl || echo fixed_2ms)
-    "$BIN" compare "bench-scenes/$s.json" --duration 2 --time-step "$control" \
+    experiment compare "bench-scenes/$s.json" --duration 2 --time-step "$control" \
       --tau 1e-3 --repeat 1 --reference "${REFERENCE:-none}" --max-deviation 1000 \
       --threads 2 --out "${OUT:-results/table1_whole}/$s/$name" --resume
   done

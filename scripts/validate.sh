@@ -8,11 +8,8 @@
 # On a 2-core machine each 6 s run at r = 20 mm (9,360 particles) takes about 6 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ -z "${BIN:-}" ]; then
-  cargo build --release -p pf-bench
-  BIN=./target/release/pfbench
-fi
-"$BIN" validate bench-scenes/validation/spheric_test2.json \
+source scripts/lib/pfbench.sh
+experiment validate bench-scenes/validation/spheric_test2.json \
   --solvers "${SOLVERS:-diagonal,cg-1,cg,ldlt,jacobi-1,jacobi,chebyshev}" \
   --radii "${RADII:-0.02}" --duration 6 --threads 2 \
   --out "${OUT:-results/validation}" --resume --quiet

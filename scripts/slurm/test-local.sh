@@ -4,7 +4,8 @@
 # needed), plans a small compare, submits it with submit.sh, waits, and checks that the
 # collected report has the single-machine report's structure and figures; then plans it
 # again, cancels an array task in the middle of a case, checks that the collect job was cancelled and
-# wrote nothing, resubmits with --missing and checks the report; then stops the daemons.
+# wrote nothing, resubmits with --missing and checks the report; runs an experiment and a
+# single command through scripts/lib/pfbench.sh with PFBENCH_SLURM=1; then stops the daemons.
 # Run as root (slurmd and the package install need it). PFBENCH=... tests a built binary;
 # default: builds the debug binary (the one `cargo test` builds).
 set -euo pipefail
@@ -24,11 +25,21 @@ export PFBENCH
 state=$(mktemp -d /tmp/pfbench-slurm.XXXXXX)
 export SLURM_CONF=$state/slurm.conf
 
-stop() {
-  for pid in "$state"/slurmd.pid "$state"/slurmctld.pid; do
-    [ -f "$pid" ] && kill "$(cat "$pid")" 2>/dev/null || true
+stop() { # the daemons, by their pid files; waits until they are gone (10 s, then SIGKILL)
+  local pids=() f
+  for f in "$state"/slurmd.pid "$state"/slurmctld.pid "$state"/munge/munged.pid; do
+    [ -f "$f" ] && pids+=("$(cat "$f")")
   done
-  [ -f "$state/munge/munged.pid" ] && kill "$(cat "$state/munge/munged.pid")" 2>/dev/null || true
+  [ ${#pids[@]} -gt 0 ] || return 0
+  kill "${pids[@]}" 2>/dev/null || true
+  local alive p
+  for _ in $(seq 20); do
+    alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && return 0
+    sleep 0.5
+  done
+  kill -9 "${pids[@]}" 2>/dev/null || true
 }
 trap stop EXIT
 fail() {
@@ -81,26 +92,8 @@ EOF
   fail "the node did not come up"
 }
 
-# job_state ID: the state of a job (the first task's for an array), from squeue while it is
-# queued or running, else from scontrol (accounting is off, so sacct cannot tell).
-job_state() {
-  local s
-  s=$(scontrol -o show job "$1" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | sort -u | tr '\n' ' ')
-  echo "${s:-GONE}"
-}
-# wait_done ID...: until none of the jobs is pending or running (5 minutes at most).
-wait_done() {
-  local id busy
-  for _ in $(seq 300); do
-    busy=0
-    for id in "$@"; do
-      job_state "$id" | grep -qE 'PENDING|RUNNING|CONFIGURING|COMPLETING' && busy=1
-    done
-    [ "$busy" = 0 ] && return 0
-    sleep 1
-  done
-  fail "jobs $* did not finish in 5 minutes"
-}
+source scripts/slurm/jobs.sh
+wait_done_5min() { wait_done -t 300 "$@" || fail "jobs $* did not finish in 5 minutes"; }
 submit() { # submit DIR [--missing]: prints the array and collect job ids
   scripts/slurm/submit.sh "$@" | tee "$state/submit.out" >&2
   tail -n 1 "$state/submit.out" | sed 's/^ids: //'
@@ -119,7 +112,7 @@ mkdir -p "$work"
   --tau 1e-2 --warmup 0 --repeat 2 --threads 1 --quiet --out "$work/single" >/dev/null
 plan "$work/cluster" 3
 read -r array collect < <(submit "$work/cluster")
-wait_done "$array" "$collect"
+wait_done_5min "$array" "$collect"
 job_state "$collect" | grep -q COMPLETED || fail "collect job $collect: $(job_state "$collect")"
 python3 - "$work/single/table.json" "$work/cluster/table.json" <<'EOF' || fail "reports differ"
 import json, sys
@@ -151,7 +144,7 @@ task=$(squeue -h -j "$array" -t RUNNING -o %i | head -n 1)
 [ -n "$task" ] || fail "no array task was running to cancel"
 scancel "$task"
 rm -f "$state/hold"
-wait_done "$array" "$collect"
+wait_done_5min "$array" "$collect"
 state_now=$(job_state "$collect")
 echo "slurm test: cancelled $task; the collect job is now: $state_now"
 echo "$state_now" | grep -q COMPLETED && fail "the collect job ran after a cancelled task"
@@ -159,7 +152,20 @@ echo "$state_now" | grep -q COMPLETED && fail "the collect job ran after a cance
 "$PFBENCH" work "$work/killed" --groups | awk -F'\t' '!/^#/ && $3 < $4 { found = 1 } END { exit !found }' ||
   fail "no incomplete group after the cancel"
 read -r array collect < <(submit "$work/killed" --missing)
-wait_done "$array" "$collect"
+wait_done_5min "$array" "$collect"
 job_state "$collect" | grep -q COMPLETED || fail "collect job $collect after --missing: $(job_state "$collect")"
 [ -f "$work/killed/table.json" ] || fail "no report after --missing"
+
+# 3. The reproduction scripts' wrapper (scripts/lib/pfbench.sh) under PFBENCH_SLURM=1: an
+# experiment through plan, submit and the collect job's state; a command that cannot be
+# planned through srun.
+(
+  export PFBENCH_SLURM=1 BIN=$PFBENCH
+  source scripts/lib/pfbench.sh
+  experiment compare bench-scenes/dam_break_small.json --solvers jacobi-1 --steps 2 \
+    --tau 1e-2 --repeat 1 --reference none --threads 1 --quiet --out "$work/wrapped" >/dev/null
+  single run bench-scenes/dam_break_small.json --steps 2 --threads 1 --quiet --out "$work/single-run"
+) || fail "the PFBENCH_SLURM=1 wrapper failed"
+[ -f "$work/wrapped/table.json" ] && [ -f "$work/single-run/summary.json" ] ||
+  fail "the PFBENCH_SLURM=1 wrapper wrote no report"
 echo "slurm test: passed (state in $state)"
