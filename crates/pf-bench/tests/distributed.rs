@@ -173,7 +173,7 @@ fn lost_cases_are_listed_and_redone_and_two_machines_crown_no_winner() {
 }
 
 #[test]
-fn array_tasks_take_their_group_from_slurm_and_bad_plans_are_refused() {
+fn array_tasks_take_their_group_from_slurm() {
     let tmp = tempfile::tempdir().unwrap();
     let planned = tmp.path().join("planned");
     let dir = planned.display().to_string();
@@ -216,7 +216,11 @@ fn array_tasks_take_their_group_from_slurm_and_bad_plans_are_refused() {
             .join("cases/dam_break_small-jacobi-1-tau1e-2-r0")
             .exists()
     );
+}
 
+#[test]
+fn plans_that_cannot_be_made_are_refused_with_the_reason() {
+    let tmp = tempfile::tempdir().unwrap();
     let other = tmp.path().join("other");
     let refused = [
         (
@@ -255,4 +259,42 @@ fn array_tasks_take_their_group_from_slurm_and_bad_plans_are_refused() {
         "{}",
         text(&o)
     );
+}
+
+/// Another experiment through the same three steps: a sweep planned, worked in two shards
+/// and collected has every point of the sweep run on one machine.
+#[test]
+fn a_planned_sweep_collects_every_point() {
+    let tmp = tempfile::tempdir().unwrap();
+    let planned = tmp.path().join("sweep");
+    let dir = planned.display().to_string();
+    let o = pfbench_in(
+        &root(),
+        &[
+            "plan",
+            "sweep-rho",
+            "bench-scenes/dam_break_small.json",
+            "--values",
+            "0.8:0.9:0.1",
+            "--steps",
+            "3",
+            "--warmup",
+            "0",
+            "--threads",
+            "1",
+            "--out",
+            &dir,
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    for shard in ["1/2", "2/2"] {
+        let o = pfbench_in(tmp.path(), &["work", &dir, "--shard", shard, "-q"], &[]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let o = pfbench_in(tmp.path(), &["collect", &dir], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let report = json(&planned.join("sweep.json"));
+    assert_eq!(report["points"].as_array().unwrap().len(), 2);
+    assert!(report["best"].is_object(), "one machine: a best value");
 }
