@@ -123,10 +123,20 @@ pub fn plan(experiment: &[String]) -> Result<ExitCode> {
         built_by: Metadata::collect(threads),
         inputs: Vec::new(),
     }));
-    match dispatch(&command) {
-        Err(e) if e.downcast_ref::<PlanWritten>().is_some() => {}
-        Err(e) => return Err(e),
-        Ok(_) => bail!("pfbench plan: the experiment ran instead of being planned"),
+    let existed = dir.exists();
+    let refused = match dispatch(&command) {
+        Err(e) if e.downcast_ref::<PlanWritten>().is_some() => None,
+        Err(e) => Some(e),
+        Ok(_) => Some(anyhow::anyhow!(
+            "pfbench plan: the experiment ran instead of being planned"
+        )),
+    };
+    if let Some(e) = refused {
+        // A directory this command made holds nothing worth keeping.
+        if !existed {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+        return Err(e);
     }
     let plan = load_plan(&dir)?;
     print!("{}", group_table(&dir, &plan));

@@ -253,6 +253,7 @@ fn plans_that_cannot_be_made_are_refused_with_the_reason() {
         &[],
     );
     assert!(!o.status.success(), "{}", text(&o));
+    assert!(!other.exists(), "a refused plan leaves no directory behind");
     assert!(
         text(&o).contains("dam_break_small.json")
             && text(&o).contains("below the working directory"),
