@@ -52,7 +52,7 @@ else
   dependency=(--dependency="afterok:$array" --kill-on-invalid-dep=yes)
 fi
 collect=$(sbatch --parsable --job-name=pfbench-collect --cpus-per-task=1 \
-  --output="$dir/slurm/collect-%j.log" "${dependency[@]}" "$@" \
+  --output="$dir/slurm/collect-%j.log" ${dependency[@]+"${dependency[@]}"} "$@" \
   --wrap "exec '$pfbench' collect '$dir'")
 collect=${collect%%;*}
 echo "collect job $collect (runs when every array task succeeded; cancelled otherwise)"

@@ -11,7 +11,7 @@ use pf_experiments::execute::runner::{PlanWritten, RunMode};
 use pf_experiments::execute::work::{
     Selection, check_build, group_table, load_plan, missing, parse_shard, work, working_directory,
 };
-use pf_experiments::experiments::options::OutputArgs;
+use pf_experiments::experiments::options::{OutputArgs, default_threads};
 use pf_experiments::schema::metadata::Metadata;
 use pf_experiments::schema::plan::PlanOrigin;
 use pf_experiments::schema::status::RunStatus;
@@ -112,7 +112,7 @@ pub fn plan(experiment: &[String]) -> Result<ExitCode> {
     let mut invocation = experiment.to_vec();
     let mut threads = 1;
     if let Some(t) = controls.threads {
-        threads = t.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        threads = t.unwrap_or_else(default_threads);
         if t.is_none() {
             invocation.extend(["--threads".to_string(), threads.to_string()]);
             *t = Some(threads);
@@ -195,10 +195,18 @@ pub fn run_work(args: &WorkArgs) -> Result<ExitCode> {
         run.len() - completed,
         done.missing.len()
     );
-    Ok(match done.results.interrupted {
-        true => ExitCode::FAILURE,
-        false => ExitCode::SUCCESS,
-    })
+    let left = missing(&dir, &plan, &selection)?;
+    if left.is_empty() {
+        return Ok(ExitCode::SUCCESS);
+    }
+    eprintln!(
+        "still not complete ({}): {} (a case that failed without a summary, ran elsewhere at \
+         the same time or was interrupted); run `pfbench work {} --missing` again",
+        left.len(),
+        left.join(" "),
+        dir.display()
+    );
+    Ok(ExitCode::FAILURE)
 }
 
 /// `pfbench collect DIR`: the planned experiment's report from its complete cases.

@@ -61,6 +61,17 @@ fn strs(a: &[String]) -> Vec<&str> {
     a.iter().map(String::as_str).collect()
 }
 
+/// [`compare_args`] planned into `tmp/planned`: the directory, and its path as text.
+fn planned_compare(tmp: &Path) -> (PathBuf, String) {
+    let planned = tmp.join("planned");
+    let mut plan_args = vec!["plan".to_string()];
+    plan_args.extend(compare_args(&planned));
+    let o = pfbench_in(&root(), &strs(&plan_args), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let dir = planned.display().to_string();
+    (planned, dir)
+}
+
 /// Every run of a table.json as (solver, tau, trials, outer iterations per step, density
 /// error): what must not depend on where the cases ran.
 fn runs(report: &serde_json::Value) -> Vec<(String, String, usize, String, String)> {
@@ -134,11 +145,7 @@ fn a_planned_compare_run_in_shards_collects_the_single_machine_report() {
 #[test]
 fn lost_cases_are_listed_and_redone_and_two_machines_crown_no_winner() {
     let tmp = tempfile::tempdir().unwrap();
-    let planned = tmp.path().join("planned");
-    let mut plan_args = vec!["plan".to_string()];
-    plan_args.extend(compare_args(&planned));
-    assert!(pfbench_in(&root(), &strs(&plan_args), &[]).status.success());
-    let dir = planned.display().to_string();
+    let (planned, dir) = planned_compare(tmp.path());
     let o = pfbench_in(tmp.path(), &["work", &dir, "-q"], &[]);
     assert!(o.status.success(), "{}", text(&o));
 
@@ -175,11 +182,7 @@ fn lost_cases_are_listed_and_redone_and_two_machines_crown_no_winner() {
 #[test]
 fn array_tasks_take_their_group_from_slurm() {
     let tmp = tempfile::tempdir().unwrap();
-    let planned = tmp.path().join("planned");
-    let dir = planned.display().to_string();
-    let mut plan_args = vec!["plan".to_string()];
-    plan_args.extend(compare_args(&planned));
-    assert!(pfbench_in(&root(), &strs(&plan_args), &[]).status.success());
+    let (planned, dir) = planned_compare(tmp.path());
 
     let groups = pfbench_in(tmp.path(), &["work", &dir, "--groups"], &[]);
     let table = text(&groups);
@@ -298,4 +301,44 @@ fn a_planned_sweep_collects_every_point() {
     let report = json(&planned.join("sweep.json"));
     assert_eq!(report["points"].as_array().unwrap().len(), 2);
     assert!(report["best"].is_object(), "one machine: a best value");
+}
+
+/// A case another process holds (its claim: a lock on `cases/<id>.lock`) is left to it: the
+/// work of the rest goes on, the task reports the case still missing and fails, and once the
+/// claim is gone the case runs.
+#[test]
+fn a_case_claimed_by_another_process_is_left_to_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (planned, dir) = planned_compare(tmp.path());
+    let id = "dam_break_small-jacobi-1-tau1e-2-r0";
+    let lock = std::fs::File::create(planned.join(format!("cases/{id}.lock"))).unwrap();
+    lock.try_lock().unwrap();
+
+    let o = pfbench_in(tmp.path(), &["work", &dir, "-q"], &[]);
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("another process is running it"),
+        "{}",
+        text(&o)
+    );
+    assert!(
+        text(&o).contains(&format!("still not complete (1): {id}")),
+        "{}",
+        text(&o)
+    );
+    assert!(!planned.join("cases").join(id).exists());
+    let alone = pfbench_in(tmp.path(), &["work", &dir, "--case", id], &[]);
+    assert!(!alone.status.success() && text(&alone).contains("another process"));
+
+    drop(lock);
+    let o = pfbench_in(tmp.path(), &["work", &dir, "--missing", "-q"], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        planned
+            .join("cases")
+            .join(id)
+            .join("summary.json")
+            .is_file()
+    );
+    assert!(!planned.join(format!("cases/{id}.lock")).exists());
 }

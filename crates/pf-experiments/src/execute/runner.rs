@@ -77,6 +77,62 @@ pub struct PlanWritten {
     pub cases: usize,
 }
 
+/// How a case the runner took up ended.
+enum CaseRun {
+    /// Its summary (written, or in memory for an isolated case whose child wrote none).
+    Done(Box<CaseSummary>),
+    /// Ctrl-C left it incomplete.
+    Interrupted,
+    /// Another process holds its claim.
+    Busy,
+}
+
+impl CaseRun {
+    /// The summary `finish` gave back.
+    fn done(summary: Option<CaseSummary>) -> Self {
+        summary.map_or(Self::Interrupted, |s| Self::Done(Box::new(s)))
+    }
+}
+
+/// Whether case `id` in `dir` completed (its summary exists and says so).
+fn completed(dir: &Path, id: &str) -> bool {
+    read::<CaseSummary>(&case_dir(dir, id).join(SUMMARY))
+        .is_ok_and(|s| s.status == RunStatus::Completed && s.case.is_some_and(|c| c.id == id))
+}
+
+/// A process's exclusive claim on a case: an advisory lock on `cases/<id>.lock`, which the
+/// system releases when the process ends, however it ends; so two tasks (a resubmitted
+/// array beside the first, say) never write one case at once, and a killed task's claim
+/// never outlives it.
+struct Claim {
+    _file: std::fs::File,
+    path: PathBuf,
+}
+
+impl Drop for Claim {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// The claim on `case`, or none when another process holds it.
+fn claim(dir: &Path, case: &Case) -> Result<Option<Claim>> {
+    let path = dir.join("cases").join(format!("{}.lock", case.id));
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .with_context(|| format!("{}: cannot open", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => Ok(Some(Claim { _file: file, path })),
+        Err(std::fs::TryLockError::WouldBlock) => Ok(None),
+        Err(std::fs::TryLockError::Error(e)) => {
+            Err(e).with_context(|| format!("{}: cannot lock", path.display()))
+        }
+    }
+}
+
 /// Runs plans in one experiment directory.
 pub struct Runner {
     dir: PathBuf,
@@ -195,11 +251,19 @@ impl Runner {
             }
             let summary = match complete(&self.dir, case) {
                 Some(s) => s,
-                None => match self.run_case(case, &results)? {
-                    Some(s) => s,
-                    None => {
+                None => match self.run_case(case)? {
+                    CaseRun::Done(s) => *s,
+                    CaseRun::Interrupted => {
                         results.interrupted = true;
                         break;
+                    }
+                    CaseRun::Busy => {
+                        eprintln!(
+                            "[{}/{total}] {}: another process is running it; left to it",
+                            k + 1,
+                            case.label
+                        );
+                        continue;
                     }
                 },
             };
@@ -239,15 +303,16 @@ impl Runner {
 
     /// Runs `case` alone in this process, which is its own (`pfbench work DIR --case ID`: the
     /// child side of an isolated case, and a way to run one case by hand); its needs must be
-    /// complete.
+    /// complete, and no other process may be running it.
     pub fn run_alone(&mut self, case: &Case) -> Result<Option<CaseSummary>> {
-        let incomplete = case.needs.iter().find(|n| {
-            read::<CaseSummary>(&case_dir(&self.dir, n).join(SUMMARY))
-                .ok()
-                .is_none_or(|s| s.status != RunStatus::Completed)
-        });
-        if let Some(need) = incomplete {
+        if let Some(need) = case.needs.iter().find(|n| !completed(&self.dir, n)) {
             bail!("case {}: needs case {need}, which is not complete", case.id);
+        }
+        let Some(_claim) = claim(&self.dir, case)? else {
+            bail!("case {}: another process is running it", case.id);
+        };
+        if let Some(summary) = complete(&self.dir, case) {
+            return Ok(Some(summary));
         }
         let summary = self.run_here(case, true);
         if summary.status == RunStatus::Interrupted {
@@ -256,26 +321,29 @@ impl Runner {
         self.finish(case, summary)
     }
 
-    /// Runs one case; none when Ctrl-C left it incomplete.
-    fn run_case(&mut self, case: &Case, results: &Results) -> Result<Option<CaseSummary>> {
-        let done = |n: &String| match results.get(n) {
-            Some(s) => s.status == RunStatus::Completed,
-            None => read::<CaseSummary>(&case_dir(&self.dir, n).join(SUMMARY))
-                .is_ok_and(|s| s.status == RunStatus::Completed),
-        };
-        if let Some(need) = case.needs.iter().find(|n| !done(n)) {
+    /// Runs one case (or leaves it to the process that holds its claim).
+    fn run_case(&mut self, case: &Case) -> Result<CaseRun> {
+        if let Some(need) = case.needs.iter().find(|n| !completed(&self.dir, n)) {
             let why = format!("needs case {need}, which did not complete");
-            return self.finish(case, failed_summary(case, why, case.threads));
+            return Ok(CaseRun::done(
+                self.finish(case, failed_summary(case, why, case.threads))?,
+            ));
         }
         if case.isolated
             && let Some(exe) = &self.child_exe
         {
-            return Ok(Some(run_in_child(exe, &self.dir, case)));
+            return Ok(CaseRun::Done(Box::new(run_in_child(exe, &self.dir, case))));
+        }
+        let Some(_claim) = claim(&self.dir, case)? else {
+            return Ok(CaseRun::Busy);
+        };
+        if let Some(summary) = complete(&self.dir, case) {
+            return Ok(CaseRun::Done(Box::new(summary)));
         }
         let summary = self.run_here(case, false);
         match summary.status {
-            RunStatus::Interrupted => Ok(None),
-            _ => self.finish(case, summary),
+            RunStatus::Interrupted => Ok(CaseRun::Interrupted),
+            _ => Ok(CaseRun::done(self.finish(case, summary)?)),
         }
     }
 
@@ -349,7 +417,8 @@ fn run_in_child(exe: &Path, dir: &Path, case: &Case) -> CaseSummary {
     let output = std::process::Command::new(exe)
         .arg("work")
         .arg(dir)
-        .args(["--case", &case.id, "--quiet"])
+        // The child is this binary, whose build the parent has already checked.
+        .args(["--case", &case.id, "--quiet", "--any-build"])
         .output();
     match (output, complete(dir, case)) {
         (_, Some(summary)) => summary,

@@ -45,9 +45,13 @@ pub struct OutputArgs {
 impl OutputArgs {
     /// The thread count: as given, else every logical CPU.
     pub fn thread_count(&self) -> usize {
-        self.threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        self.threads.unwrap_or_else(default_threads)
     }
+}
+
+/// The thread count without `--threads`: every logical CPU.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// Parses a count that must be at least 1.

@@ -11,16 +11,27 @@ use anyhow::{Context, Result, bail};
 pub const INPUTS: &str = "inputs";
 
 /// Copies every file of `files` (paths relative to the working directory, none leaving it)
-/// into `dir/inputs/` under the same path; returns them, sorted and without repeats.
+/// into `dir/inputs/` under the same path (with `.` and `..` resolved, and the folders the
+/// path names before a `..` created, so that the path as given finds the copy); returns the
+/// resolved paths, sorted and without repeats.
 pub fn copy_inputs(dir: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut list: Vec<PathBuf> = files.iter().map(|f| normalized(f)).collect::<Result<_>>()?;
-    list.sort();
-    list.dedup();
-    for file in &list {
+    let mut pairs: Vec<(PathBuf, &PathBuf)> = files
+        .iter()
+        .map(|f| Ok((normalized(f)?, f)))
+        .collect::<Result<_>>()?;
+    pairs.sort();
+    pairs.dedup();
+    let (list, given): (Vec<PathBuf>, Vec<&PathBuf>) = pairs.into_iter().unzip();
+    for (file, given) in list.iter().zip(&given) {
         let target = dir.join(INPUTS).join(file);
-        if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent)
-                .with_context(|| format!("{}: cannot create", parent.display()))?;
+        // The folders of the path as the plan names it (`a/../b.json` needs `inputs/a`).
+        for path in [target.clone(), dir.join(INPUTS).join(given)] {
+            let folder = path.parent().unwrap_or(dir);
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("{}: cannot create", folder.display()))?;
+        }
+        if same_file(file, &target) {
+            continue;
         }
         std::fs::copy(file, &target).with_context(|| {
             format!(
@@ -30,7 +41,15 @@ pub fn copy_inputs(dir: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
             )
         })?;
     }
+    let mut list = list;
+    list.dedup();
     Ok(list)
+}
+
+/// Whether `a` and `b` are one file (planning from inside `DIR/inputs`: a copy onto
+/// itself would empty it).
+fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
 /// `file` with `.` and `..` resolved in the text; an error when it is absolute or climbs
@@ -56,6 +75,25 @@ fn normalized(file: &Path) -> Result<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A path through `..` finds its copy from `inputs/` as given; a file copied onto itself
+    /// keeps its content.
+    #[test]
+    fn copies_are_found_by_the_path_as_given() {
+        let tmp = tempfile::tempdir().unwrap();
+        let cwd = std::env::current_dir().unwrap();
+        let source = cwd.join("Cargo.toml");
+        let given = PathBuf::from("src/../Cargo.toml");
+        let dir = tmp.path().join("exp");
+        let copied = copy_inputs(&dir, &[given.clone(), PathBuf::from("Cargo.toml")]).unwrap();
+        assert_eq!(copied, vec![PathBuf::from("Cargo.toml")]);
+        let found = std::fs::read(dir.join(INPUTS).join(&given)).unwrap();
+        assert_eq!(found, std::fs::read(&source).unwrap());
+        assert!(same_file(
+            &dir.join(INPUTS).join("Cargo.toml"),
+            &dir.join(INPUTS).join(&given)
+        ));
+    }
 
     #[test]
     fn absolute_and_climbing_paths_are_refused_with_the_file_named() {

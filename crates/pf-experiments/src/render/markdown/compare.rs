@@ -139,7 +139,6 @@ fn trials_text(report: &CompareReport) -> String {
     format!("trials ({})", per_scene.join(", "))
 }
 
-/// Per scene: the table's stop rule and how well the reference converged.
 /// A line for each scene whose runs were timed on more than one machine: no winner.
 fn machine_lines(s: &mut String, report: &CompareReport) {
     for scene in &report.scenes {
@@ -156,6 +155,7 @@ fn machine_lines(s: &mut String, report: &CompareReport) {
     }
 }
 
+/// Per scene: the table's stop rule and how well the reference converged.
 fn reference_lines(s: &mut String, report: &CompareReport) {
     for scene in &report.scenes {
         let Some(r) = &scene.reference else {
