@@ -245,14 +245,11 @@ impl SceneResult {
 
     /// The machines the table's runs were timed on (more than one: no winner is declared).
     pub fn machines(&self) -> Vec<&str> {
-        let mut all: Vec<&str> = self
-            .table_runs()
-            .filter_map(|r| r.timing.as_ref())
-            .flat_map(|t| t.machines.iter().map(String::as_str))
-            .collect();
-        all.sort_unstable();
-        all.dedup();
-        all
+        super::metadata::distinct(
+            self.table_runs()
+                .filter_map(|r| r.timing.as_ref())
+                .flat_map(|t| t.machines.iter().map(String::as_str)),
+        )
     }
 
     /// The winner, or the runs tied with the fastest: an interval overlapping the fastest's;

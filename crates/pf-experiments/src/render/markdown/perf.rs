@@ -56,13 +56,12 @@ pub fn perf_markdown(report: &PerfReport) -> String {
             opt(r.speedup_vs_1_thread, 2)
         );
     }
-    let mut timed_on: Vec<&str> = report
-        .rows
-        .iter()
-        .flat_map(|r| r.machines.iter().map(String::as_str))
-        .collect();
-    timed_on.sort_unstable();
-    timed_on.dedup();
+    let timed_on = crate::schema::metadata::distinct(
+        report
+            .rows
+            .iter()
+            .flat_map(|r| r.machines.iter().map(String::as_str)),
+    );
     if timed_on.len() > 1 {
         let _ = writeln!(
             s,
