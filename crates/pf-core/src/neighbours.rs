@@ -113,48 +113,61 @@ impl Neighbours {
         1 + self.fluid.count(j)
     }
 
-    /// Fills `mirror` by one ordered pass over the rows: the lists are symmetric and sorted,
-    /// so when row i is visited, i's place in row j is the number of earlier rows that held j.
-    fn compute_mirror(&mut self, cursor: &mut Vec<u32>) {
-        let fluid = &self.fluid;
+    /// Builds the symmetric fluid lists and `mirror` from the chunks' upper rows (the
+    /// neighbours `j > i` of each `i`, ascending): row `i` is its lower part, the `j < i`
+    /// whose upper row holds `i`, followed by its upper row. One ordered pass counts the lower
+    /// parts, a second visits the upper edges `(j, i)` with `j` ascending, so each lower part
+    /// comes out sorted and both edges of a pair learn each other's place (docs/design.md §2.6).
+    fn assemble_fluid(&mut self, chunks: &[Rows], cursor: &mut Vec<u32>) {
+        let rows: usize = chunks.iter().map(|c| c.counts.len()).sum();
         cursor.clear();
-        cursor.resize(fluid.rows(), 0);
-        self.mirror.clear();
-        self.mirror.extend(fluid.indices.iter().map(|&j| {
-            let j = j as usize;
-            let back = fluid.offsets[j] + cursor[j];
-            cursor[j] += 1;
-            back
-        }));
-        debug_assert!(
-            (0..fluid.rows()).all(|i| fluid
-                .range(i)
-                .all(|e| fluid.indices[self.mirror[e] as usize] as usize == i)),
-            "asymmetric neighbour lists"
-        );
+        cursor.resize(rows, 0);
+        for &i in chunks.iter().flat_map(|c| &c.indices) {
+            cursor[i as usize] += 1;
+        }
+        let Self { fluid, mirror, .. } = self;
+        fluid.offsets.clear();
+        fluid.offsets.push(0);
+        let uppers = chunks.iter().flat_map(|c| &c.counts);
+        let mut total = 0;
+        for (lower, &upper) in cursor.iter_mut().zip(uppers) {
+            // From here on cursor[i] is the next free slot of row i's lower part.
+            (*lower, total) = (total, total + *lower + upper);
+            fluid.offsets.push(total);
+        }
+        fluid.indices.resize(total as usize, 0);
+        mirror.resize(total as usize, 0);
+        let upper_rows = chunks
+            .iter()
+            .flat_map(|c| row_slices(&c.counts, &c.indices));
+        for (j, row) in upper_rows.enumerate() {
+            let start = fluid.offsets[j + 1] as usize - row.len();
+            for (up, &i) in (start..).zip(row) {
+                let low = cursor[i as usize] as usize;
+                cursor[i as usize] += 1;
+                (fluid.indices[low], fluid.indices[up]) = (j as u32, i);
+                (mirror[low], mirror[up]) = (up as u32, low as u32);
+            }
+        }
     }
 }
 
-/// The rows of one chunk of fluid particles, kept between searches so that a warm search
-/// does not allocate.
+/// The rows of `counts` and the concatenated `indices`, one slice per row.
+fn row_slices<'a>(counts: &'a [u32], indices: &'a [u32]) -> impl Iterator<Item = &'a [u32]> {
+    let mut rest = indices;
+    counts.iter().map(move |&n| {
+        let (row, tail) = rest.split_at(n as usize);
+        rest = tail;
+        row
+    })
+}
+
+/// The rows of one chunk of fluid particles, counts and concatenated indices, kept between
+/// searches so that a warm search does not allocate.
 #[derive(Clone, Debug, Default)]
-struct ChunkRows {
-    fluid_counts: Vec<u32>,
-    fluid: Vec<u32>,
-    boundary_counts: Vec<u32>,
-    boundary: Vec<u32>,
-}
-
-impl ChunkRows {
-    /// The fluid rows: counts and indices.
-    fn fluid_rows(&self) -> (&Vec<u32>, &Vec<u32>) {
-        (&self.fluid_counts, &self.fluid)
-    }
-
-    /// The boundary rows: counts and indices.
-    fn boundary_rows(&self) -> (&Vec<u32>, &Vec<u32>) {
-        (&self.boundary_counts, &self.boundary)
-    }
+struct Rows {
+    counts: Vec<u32>,
+    indices: Vec<u32>,
 }
 
 /// Up to 27 slot ranges of the cells around a point, ascending, adjacent ones merged.
@@ -213,7 +226,8 @@ pub struct NeighbourSearch {
     fluid_cells: CellIndex,
     boundary_cells: CellIndex,
     order: Vec<u32>,
-    chunks: Vec<ChunkRows>,
+    fluid_rows: Vec<Rows>,
+    boundary_rows: Vec<Rows>,
     cursor: Vec<u32>,
 }
 
@@ -245,7 +259,8 @@ impl NeighbourSearch {
             fluid_cells: CellIndex::default(),
             boundary_cells: CellIndex::default(),
             order: Vec::new(),
-            chunks: Vec::new(),
+            fluid_rows: Vec::new(),
+            boundary_rows: Vec::new(),
             cursor: Vec::new(),
         };
         search.sort_boundary(&[]);
@@ -295,66 +310,81 @@ impl NeighbourSearch {
 
     /// Finds all fluid and boundary neighbours of every fluid particle, the fluid at `fluid`
     /// (sorted by the last [`NeighbourSearch::sort_fluid`]) and the boundary at `boundary`
-    /// (sorted by [`NeighbourSearch::sort_boundary`]).
+    /// (sorted by [`NeighbourSearch::sort_boundary`]). The fluid is searched for the upper
+    /// rows only; their ordered assembly into symmetric lists runs beside the boundary
+    /// search. A refusal leaves `out` empty.
     pub fn search(
         &mut self,
         fluid: &[Vec3],
         boundary: &[Vec3],
         out: &mut Neighbours,
     ) -> Result<(), TooManyPairs> {
-        let n = fluid.len();
-        self.chunks
-            .resize_with(n.div_ceil(CHUNK), ChunkRows::default);
-        let r2 = self.radius * self.radius;
-        let mut chunks = std::mem::take(&mut self.chunks);
+        let mut fluid_rows = std::mem::take(&mut self.fluid_rows);
+        let mut boundary_rows = std::mem::take(&mut self.boundary_rows);
+        let mut cursor = std::mem::take(&mut self.cursor);
+        self.scan(fluid, &self.fluid_cells, fluid, true, &mut fluid_rows);
+        let fluid_fits = checked_pairs(&fluid_rows, 2);
         let this = &*self;
-        chunks.par_iter_mut().enumerate().for_each(|(c, rows)| {
-            let ChunkRows {
-                fluid_counts: fc,
-                fluid: fl,
-                boundary_counts: bc,
-                boundary: bl,
-            } = rows;
-            for v in [&mut *fc, &mut *fl, &mut *bc, &mut *bl] {
-                v.clear();
-            }
-            let mut cell = usize::MAX;
-            let (mut fluid_runs, mut boundary_runs) = (Runs::EMPTY, Runs::EMPTY);
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let xi = fluid[i];
-                // Sorted particles of one cell follow each other: their runs are shared.
-                let here = this.geometry.linear(this.geometry.cell_coords(&xi));
-                if here != cell {
-                    cell = here;
-                    fluid_runs = this.runs(&this.fluid_cells, &xi);
-                    boundary_runs = this.runs(&this.boundary_cells, &xi);
+        let ((), boundary_fits) = rayon::join(
+            || {
+                if fluid_fits.is_ok() {
+                    out.assemble_fluid(&fluid_rows, &mut cursor);
                 }
-                fc.push(push_within(fl, fluid, &fluid_runs, &xi, r2, i));
-                bc.push(push_within(
-                    bl,
+            },
+            || {
+                this.scan(
+                    fluid,
+                    &this.boundary_cells,
                     boundary,
-                    &boundary_runs,
-                    &xi,
-                    r2,
-                    usize::MAX,
-                ));
+                    false,
+                    &mut boundary_rows,
+                );
+                checked_pairs(&boundary_rows, 1)
+            },
+        );
+        let fits = fluid_fits.and(boundary_fits);
+        match fits {
+            Ok(_) => concatenate(&boundary_rows, &mut out.boundary),
+            Err(_) => *out = Neighbours::default(),
+        }
+        (self.fluid_rows, self.boundary_rows, self.cursor) = (fluid_rows, boundary_rows, cursor);
+        fits.map(|_| ())
+    }
+
+    /// The rows, per chunk of `CHUNK` fluid particles in parallel, of the slots of `points`
+    /// (sorted into `cells`) within `H` of each fluid particle `i`; with `upper`, only the
+    /// slots after `i` (the fluid's upper rows).
+    fn scan(
+        &self,
+        fluid: &[Vec3],
+        cells: &CellIndex,
+        points: &[Vec3],
+        upper: bool,
+        rows: &mut Vec<Rows>,
+    ) {
+        let n = fluid.len();
+        rows.resize_with(n.div_ceil(CHUNK), Rows::default);
+        let r2 = self.radius * self.radius;
+        let chunks = rows.par_iter_mut().zip(fluid.par_chunks(CHUNK));
+        chunks.enumerate().for_each(|(c, (rows, chunk))| {
+            rows.counts.clear();
+            rows.indices.clear();
+            let (mut cell, mut runs) = (usize::MAX, Runs::EMPTY);
+            for (i, &xi) in (c * CHUNK..).zip(chunk) {
+                // Sorted particles of one cell follow each other: their runs are shared.
+                let here = self.geometry.linear(self.geometry.cell_coords(&xi));
+                if here != cell {
+                    (cell, runs) = (here, self.runs(cells, &xi));
+                }
+                let from = if upper { i + 1 } else { 0 };
+                let found = push_within(&mut rows.indices, points, &runs, &xi, r2, from);
+                rows.counts.push(found);
             }
         });
-        let (fluid_rows, boundary_rows) = (ChunkRows::fluid_rows, ChunkRows::boundary_rows);
-        // Both checked before either list is written, so a refusal leaves `out` as it was.
-        let fits = checked_pairs(&chunks, fluid_rows).and(checked_pairs(&chunks, boundary_rows));
-        if fits.is_ok() {
-            concatenate(&chunks, fluid_rows, &mut out.fluid);
-            concatenate(&chunks, boundary_rows, &mut out.boundary);
-        }
-        self.chunks = chunks;
-        fits?;
-        out.compute_mirror(&mut self.cursor);
-        Ok(())
     }
 }
 
-/// Appends to `list` the slots `j != skip` of `runs` whose point lies closer than
+/// Appends to `list` the slots `j >= from` of `runs` whose point lies closer than
 /// `sqrt(r2)` to `p`, in slot order; returns how many. Branch-free: every candidate is
 /// written and the end only advances for a hit (a hit is a coin toss for the predictor).
 #[inline]
@@ -364,33 +394,32 @@ fn push_within(
     runs: &Runs,
     p: &Vec3,
     r2: f64,
-    skip: usize,
+    from: usize,
 ) -> u32 {
     let before = list.len();
-    let candidates: usize = runs.iter().map(|r| r.len()).sum();
+    let tails = || runs.iter().map(|r| r.start.max(from).min(r.end)..r.end);
+    let candidates: usize = tails().map(|r| r.len()).sum();
     list.resize(before + candidates, 0);
     let mut end = before;
-    for run in runs.iter() {
+    for run in tails() {
         for (j, q) in (run.start..).zip(&points[run]) {
             list[end] = j as u32;
-            end += usize::from((q - p).norm_squared() < r2 && j != skip);
+            end += usize::from((q - p).norm_squared() < r2);
         }
     }
     list.truncate(end);
     (end - before) as u32
 }
 
-/// The pairs of the chunks' rows (picked by `rows`), refused when u32 offsets cannot index
-/// them.
-fn checked_pairs(
-    chunks: &[ChunkRows],
-    rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>),
-) -> Result<u64, TooManyPairs> {
-    let pairs: u64 = chunks
+/// The pairs the chunks' rows make when each stored one stands for `copies` (2 for the
+/// upper fluid rows), refused when u32 offsets cannot index them.
+fn checked_pairs(chunks: &[Rows], copies: u64) -> Result<u64, TooManyPairs> {
+    let stored: u64 = chunks
         .iter()
-        .flat_map(|c| rows(c).0.iter())
+        .flat_map(|c| &c.counts)
         .map(|&n| u64::from(n))
         .sum();
+    let pairs = stored * copies;
     if pairs > u64::from(u32::MAX) {
         return Err(TooManyPairs {
             pairs,
@@ -400,28 +429,22 @@ fn checked_pairs(
     Ok(pairs)
 }
 
-/// Joins the rows of the chunks (counts and indices, picked by `rows`) into `out`, copying
-/// the indices in parallel; the pairs must fit u32 offsets ([`checked_pairs`]).
-fn concatenate(
-    chunks: &[ChunkRows],
-    rows: impl Fn(&ChunkRows) -> (&Vec<u32>, &Vec<u32>) + Sync,
-    out: &mut Csr,
-) {
+/// Joins the rows of the chunks into `out`, copying the indices in parallel; the pairs must
+/// fit u32 offsets ([`checked_pairs`]).
+fn concatenate(chunks: &[Rows], out: &mut Csr) {
     out.offsets.clear();
     out.offsets.push(0);
-    for chunk in chunks {
-        for &count in rows(chunk).0 {
-            let last = *out.offsets.last().unwrap_or(&0);
-            out.offsets.push(last + count);
-        }
+    for &count in chunks.iter().flat_map(|c| &c.counts) {
+        let last = *out.offsets.last().unwrap_or(&0);
+        out.offsets.push(last + count);
     }
     let total = *out.offsets.last().unwrap_or(&0) as usize;
     out.indices.resize(total, 0);
     let mut parts = Vec::with_capacity(chunks.len());
     let mut rest = out.indices.as_mut_slice();
     for chunk in chunks {
-        let (part, tail) = rest.split_at_mut(rows(chunk).1.len());
-        parts.push((part, rows(chunk).1));
+        let (part, tail) = rest.split_at_mut(chunk.indices.len());
+        parts.push((part, &chunk.indices));
         rest = tail;
     }
     parts
@@ -554,18 +577,24 @@ mod tests {
 
     #[test]
     fn more_pairs_than_u32_offsets_index_are_refused() {
-        let rows = |counts: Vec<u32>| ChunkRows {
-            fluid_counts: counts,
-            ..ChunkRows::default()
+        let rows = |counts: Vec<u32>| Rows {
+            counts,
+            ..Rows::default()
         };
         let chunks = [rows(vec![u32::MAX - 1]), rows(vec![1, 1])];
-        let refused = checked_pairs(&chunks, |r| (&r.fluid_counts, &r.fluid));
         assert_eq!(
-            refused,
+            checked_pairs(&chunks, 1),
             Err(TooManyPairs {
                 pairs: u64::from(u32::MAX) + 1,
                 limit: u64::from(u32::MAX)
             })
+        );
+        // Upper rows stand for twice their pairs.
+        let half = [rows(vec![u32::MAX / 2]), rows(vec![1])];
+        assert!(checked_pairs(&half, 1).is_ok());
+        assert_eq!(
+            checked_pairs(&half, 2).map_err(|e| e.pairs),
+            Err(u64::from(u32::MAX) + 1)
         );
     }
 }
