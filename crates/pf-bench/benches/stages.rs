@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use criterion::{BatchSize, Criterion, criterion_group};
+use pf_core::activity::Activity;
 use pf_core::constraint::{ConstraintSet, Projections};
 use pf_core::neighbours::sorted_neighbours;
 use pf_core::system::SystemBuffers;
@@ -63,9 +64,13 @@ fn local_step(c: &mut Criterion) {
         boundary_x: sim.boundary().positions(),
         psi: sim.boundary().psi(),
     };
-    let mut out = Projections::default();
+    let (x, mut out) = (sim.fluid().positions(), Projections::default());
+    // A fresh activity each time: the first local step of a step, every density summed.
     c.bench_function("local_step/dam_break_30k", |b| {
-        b.iter(|| constraints.project(&scheme.projection, sim.fluid().positions(), &mut out))
+        b.iter(|| {
+            let mut activity = Activity::default();
+            constraints.project(&scheme.projection, x, &mut activity, &mut out)
+        })
     });
 }
 

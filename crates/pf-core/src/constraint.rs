@@ -7,6 +7,7 @@
 
 use rayon::prelude::*;
 
+use crate::activity::{Activity, Proof, Reference};
 use crate::density::DensitySum;
 #[cfg(test)]
 use crate::neighbours::Csr;
@@ -43,7 +44,7 @@ pub struct LocalProjection {
 /// moves nothing and stores nothing: only the active constraints' neighbour moves are kept,
 /// row after row, in one buffer per chunk of `ROW_CHUNK` constraints, so memory and traffic
 /// follow the number of active constraints, not the number of neighbour pairs.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Projections {
     /// Displacement of each constraint's own particle (zero for an inactive constraint).
     own: Vec<Vec3>,
@@ -122,8 +123,19 @@ pub struct ConstraintSet<'a> {
 
 impl ConstraintSet<'_> {
     /// Projects every constraint of the iterate `x` (the local step), in parallel chunks of
-    /// `ROW_CHUNK` constraints, each appending to its own buffer.
-    pub fn project(&self, params: &LocalProjection, x: &[Vec3], out: &mut Projections) {
+    /// `ROW_CHUNK` constraints, each appending to its own buffer. `activity` follows the
+    /// iterates from one local step to the next on the same neighbourhoods and skips the
+    /// density sums of the constraints it proves inactive (docs/design.md §2.7.1).
+    pub fn project(
+        &self,
+        params: &LocalProjection,
+        x: &[Vec3],
+        activity: &mut Activity,
+        out: &mut Projections,
+    ) {
+        activity.follow(self.neighbours, self.psi, x);
+        let (proof, references) =
+            activity.split(self.kernel, self.mass, self.rest_density, params.tolerance);
         let n = x.len();
         out.own.resize(n, Vec3::zeros());
         out.active.resize(n, false);
@@ -134,17 +146,23 @@ impl ConstraintSet<'_> {
             .zip(out.active.par_chunks_mut(ROW_CHUNK))
             .zip(out.start.par_chunks_mut(ROW_CHUNK))
             .zip(out.moves.par_iter_mut())
+            .zip(references.par_chunks_mut(ROW_CHUNK))
             .enumerate()
-            .for_each_init(Vec::new, |grad, (c, (((own, active), start), moves))| {
-                moves.clear();
-                let rows = own.iter_mut().zip(active).zip(start);
-                for (k, ((own, active), start)) in rows.enumerate() {
-                    *start = moves.len() as u32;
-                    let moved = self.project_one(params, c * ROW_CHUNK + k, x, moves, grad);
-                    *active = moved.is_some();
-                    *own = moved.unwrap_or_else(Vec3::zeros);
-                }
-            });
+            .for_each_init(
+                Vec::new,
+                |grad, (c, ((((own, active), start), moves), refs))| {
+                    moves.clear();
+                    let rows = own.iter_mut().zip(active).zip(start).zip(refs);
+                    for (k, (((own, active), start), reference)) in rows.enumerate() {
+                        *start = moves.len() as u32;
+                        let i = c * ROW_CHUNK + k;
+                        let known = (&proof, reference);
+                        let moved = self.project_one(params, i, x, known, moves, grad);
+                        *active = moved.is_some();
+                        *own = moved.unwrap_or_else(Vec3::zeros);
+                    }
+                },
+            );
     }
 
     /// `rho` at `pi` with the boundary neighbours `boundary` and the fluid neighbours `fluid`,
@@ -167,13 +185,15 @@ impl ConstraintSet<'_> {
     }
 
     /// Projects constraint `i`: returns the displacement of i, or `None` when the constraint
-    /// is inactive; when active, appends the displacements of its fluid neighbours to `moves`.
-    /// `grad` is scratch.
+    /// is inactive (proved so from its reference by `proof`, or by its density sum, which
+    /// then becomes the reference); when active, appends the displacements of its fluid
+    /// neighbours to `moves`. `grad` is scratch.
     fn project_one(
         &self,
         params: &LocalProjection,
         i: usize,
         x: &[Vec3],
+        (proof, reference): (&Proof, &mut Reference),
         moves: &mut Vec<Vec3>,
         grad: &mut Vec<Vec3>,
     ) -> Option<Vec3> {
@@ -183,7 +203,13 @@ impl ConstraintSet<'_> {
         let violation = |rho: f64| (rho / self.rest_density - 1.0).max(0.0);
         let xi = x[i];
         // Most constraints are inactive: their density alone decides, without gradients.
-        let mut c = violation(self.density_at(&xi, fluid, boundary, |_, j| x[j]));
+        let row_path = proof.row_path(fluid);
+        if proof.proves_inactive(i, fluid.len(), reference, row_path) {
+            return None;
+        }
+        let rho = self.density_at(&xi, fluid, boundary, |_, j| x[j]);
+        *reference = proof.reference(i, rho, row_path);
+        let mut c = violation(rho);
         if c <= params.tolerance {
             return None;
         }

@@ -57,6 +57,12 @@ impl CubicSpline {
         }
     }
 
+    /// `L = max |dW/dr| = 2k/H` (reached at `q = 1/3`), so that `|W(r) - W(s)| <= L |r - s|`
+    /// (docs/design.md §2.7.1).
+    pub fn lipschitz(&self) -> f64 {
+        self.l / 3.0
+    }
+
     /// `grad W(x)`, zero at `x = 0` and outside the support.
     #[inline]
     pub fn grad(&self, x: &Vec3) -> Vec3 {
@@ -83,6 +89,18 @@ impl CubicSpline {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_lipschitz_constant_is_the_largest_slope() {
+        let k = CubicSpline::new(0.1);
+        let slopes = (0..=100_000).map(|s| {
+            let r = 0.1 * s as f64 / 100_000.0;
+            k.grad(&Vec3::new(r, 0.0, 0.0)).norm()
+        });
+        let steepest = slopes.fold(0.0, f64::max);
+        assert!(steepest <= k.lipschitz() * (1.0 + 1e-12));
+        assert!(steepest >= k.lipschitz() * (1.0 - 1e-8));
+    }
 
     #[test]
     fn kernel_integrates_to_one() {

@@ -4,6 +4,7 @@
 //! the time step of the paper's Algorithm 1 with the common stop rule, per-step metrics and
 //! water-height gauges.
 
+pub mod activity;
 pub mod constraint;
 pub mod density;
 pub mod diagonal;

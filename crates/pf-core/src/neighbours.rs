@@ -4,6 +4,8 @@
 //! every step. Each list is sorted by index, so the result does not depend on the thread
 //! count.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use rayon::prelude::*;
 
 use crate::grid::{CellIndex, GridGeometry};
@@ -15,6 +17,9 @@ use crate::{Aabb, Vec3};
 /// The most cells a neighbour grid may have (about 20 bytes each while it is built): a
 /// larger domain is refused with [`SetupError::GridTooLarge`].
 pub const MAX_GRID_CELLS: usize = 1 << 25;
+
+/// The next generation a search gives its lists (0 is none's).
+static GENERATIONS: AtomicU64 = AtomicU64::new(1);
 
 /// Particles per parallel work item of the searches.
 const CHUNK: usize = 512;
@@ -79,6 +84,8 @@ pub struct Neighbours {
     pub(crate) mirror: Vec<u32>,
     /// Boundary neighbours of each fluid particle.
     pub(crate) boundary: Csr,
+    /// Which search made the lists: lists of different searches never share it (0: none).
+    pub(crate) generation: u64,
 }
 
 impl Neighbours {
@@ -95,6 +102,12 @@ impl Neighbours {
     /// Boundary neighbours of each fluid particle.
     pub fn boundary(&self) -> &Csr {
         &self.boundary
+    }
+
+    /// Which search made the lists: lists of different searches never share it (0: none);
+    /// a clone keeps it.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Number of fluid particles the lists are for.
@@ -344,7 +357,10 @@ impl NeighbourSearch {
         );
         let fits = fluid_fits.and(boundary_fits);
         match fits {
-            Ok(_) => concatenate(&boundary_rows, &mut out.boundary),
+            Ok(_) => {
+                concatenate(&boundary_rows, &mut out.boundary);
+                out.generation = GENERATIONS.fetch_add(1, Ordering::Relaxed);
+            }
             Err(_) => *out = Neighbours::default(),
         }
         (self.fluid_rows, self.boundary_rows, self.cursor) = (fluid_rows, boundary_rows, cursor);

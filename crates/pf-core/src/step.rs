@@ -12,6 +12,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::activity::Activity;
 use crate::constraint::{ConstraintSet, LocalProjection, Projections};
 use crate::density::{boundary_psi, densities};
 use crate::metrics::{StageTimer, StepRecord, StepStatus};
@@ -272,6 +273,8 @@ struct Work {
     next: Vec<Vec3>,
     rhs: Vec<Vec3>,
     projections: Projections,
+    /// The local steps' proofs of inactivity (docs/design.md §2.7.1).
+    activity: Activity,
     density: Vec<f64>,
     /// The end-of-step density errors, partly ordered for their 99th percentile.
     errors: Vec<f64>,
@@ -893,8 +896,9 @@ impl OuterIteration<'_> {
         if k > 0 {
             absolute(self.start, &w.current, &mut w.positions);
         }
+        let (params, x) = (&self.scheme.projection, &w.positions);
         self.constraints
-            .project(&self.scheme.projection, &w.positions, &mut w.projections)
+            .project(params, x, &mut w.activity, &mut w.projections)
     }
 
     /// The global step: `A D~(k+1) = b(P) - A x`, warm-started from `D(k)`.

@@ -6,6 +6,7 @@ use pf_core::random::Sequence;
 
 use crate::schema::case::CaseSummary;
 use crate::schema::figures::median;
+use crate::schema::metadata::distinct;
 use crate::schema::spread::Spread;
 
 /// Bootstrap resamples per interval.
@@ -51,12 +52,11 @@ pub fn spread_of(values: &[f64]) -> Spread {
 
 /// The machines `summaries` ran on, `host (CPU model)`, sorted, each once.
 pub fn machines<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Vec<String> {
-    let mut all: Vec<String> = summaries
+    let labels: Vec<String> = summaries
         .map(|s| format!("{} ({})", s.machine.host, s.metadata.cpu))
         .collect();
-    all.sort();
-    all.dedup();
-    all
+    let once = distinct(labels.iter().map(String::as_str));
+    once.into_iter().map(str::to_owned).collect()
 }
 
 #[cfg(test)]
