@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Every committed result under results/ again, with this checkout's code and one binary
+# (issue 19): each directory's script in turn (results/README.md names them), then the
+# pages (`pfbench report results`). Locally, or through the cluster with PFBENCH_SLURM=1
+# (scripts/lib/pfbench.sh: plan, submit.sh, wait; BIN and the repository on a filesystem
+# the nodes see).
+#
+# STAGES="..." runs a part, in the order given (default: every stage but `whole`):
+#   compare_small threads table1 rho_sweep convergence stability bounds validation
+#   paper_scenes solvers accelerators perf
+# WHOLE=1 adds `whole`: the 2 s whole runs of results/table1_whole/ and of the accelerators
+# (hours per case at 88k on a 2-core machine; they resume, so a cut-off run goes on).
+# BIN=... uses a built binary (copy it out of target/ first); default: a fresh release build.
+# On a 2-core machine, without `whole`: about 8 hours.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/lib/pfbench.sh
+export BIN=$bin
+stages=${STAGES:-"compare_small threads table1 rho_sweep convergence stability bounds validation paper_scenes solvers accelerators perf"}
+[ "${WHOLE:-0}" = 1 ] && stages="$stages whole"
+for stage in $stages; do
+  echo "reproduce-all: $stage, $(date -u +%FT%TZ)"
+  case $stage in
+  compare_small) scripts/compare-small.sh ;;
+  threads) scripts/dam-break-30k-threads.sh ;;
+  table1) scripts/reproduce-table1.sh ;;
+  rho_sweep) scripts/rho-sweep.sh ;;
+  convergence) scripts/convergence-30k.sh ;;
+  stability) scripts/stability.sh ;;
+  bounds)
+    experiment stability --max-correction 0.05 --threads 2 --out results/stability_bounded \
+      --force --quiet
+    experiment stability --max-speed-gain 0.05 --threads 2 --out results/stability_speed_gain \
+      --force --quiet ;;
+  validation)
+    scripts/validate.sh
+    RADII=0.025,0.02,0.015 SOLVERS=diagonal OUT=results/validation_resolution scripts/validate.sh
+    experiment validate bench-scenes/validation/spheric_test2_same_mass.json --solvers diagonal \
+      --radii 0.025,0.02,0.015 --duration 6 --threads 2 --out results/validation_same_mass \
+      --resume --quiet ;;
+  paper_scenes) scripts/paper-scenes.sh ;;
+  solvers) scripts/solvers-30k.sh ;;
+  accelerators)
+    STAGE="sweeps table centered params" scripts/accelerators.sh
+    experiment convergence bench-scenes/dam_break_88k.json --step 74 \
+      --solvers jacobi-1,chebyshev:rho=0.83,chebyshev:rho=adaptive --iterations 100 \
+      --reference-iterations 300 --threads 2 --out results/accelerators/trace_88k_step75 \
+      --force --quiet ;;
+  perf) scripts/perf.sh ;;
+  whole)
+    scripts/table1-whole.sh
+    STAGE=whole scripts/accelerators.sh ;;
+  *) echo "reproduce-all: unknown stage '$stage'" >&2; exit 2 ;;
+  esac
+done
+"$bin" report results
