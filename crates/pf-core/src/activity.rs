@@ -14,8 +14,13 @@ use rayon::prelude::*;
 use crate::neighbours::Neighbours;
 use crate::{CubicSpline, Vec3};
 
-/// Relative slack on the bound, for the round-off of the path lengths.
+/// Relative slack on the bound's increment.
 const SLACK: f64 = 1e-9;
+
+/// The round-off of a path difference relative to the paths themselves: the differences
+/// are taken between running sums (of up to a few thousand moves each, and of the
+/// neighbours' paths) that grow through the step, so their error scales with the sums.
+const CANCELLATION: f64 = 1e-10;
 
 /// Margin under the activity limit, relative to the rest density, for the round-off of the
 /// density sums (each is within about 1e-14 of its exact value).
@@ -24,7 +29,7 @@ const MARGIN: f64 = 1e-11;
 /// A constraint's density when it was last summed, and the paths then: the particle's own,
 /// and its fluid neighbours' summed.
 #[derive(Clone, Copy, Debug)]
-pub struct Reference {
+pub(crate) struct Reference {
     rho: f64,
     own_path: f64,
     row_path: f64,
@@ -49,7 +54,7 @@ pub struct Activity {
     /// Length of each particle's path through the iterates since the first local step on
     /// these neighbourhoods.
     path: Vec<f64>,
-    /// Whether an iterate has moved since then (until it has, every path is 0).
+    /// Whether an iterate has been followed since the start (until then every path is 0).
     moved: bool,
     /// Each constraint's reference.
     references: Vec<Reference>,
@@ -153,11 +158,14 @@ impl Proof<'_> {
         reference: &Reference,
         row_path: f64,
     ) -> bool {
+        let increment = |own: f64, others: f64| {
+            let fluid = self.mass * (count as f64 * own + others);
+            self.lipschitz * (fluid + self.boundary_weight[i] * own)
+        };
         let own = self.path[i] - reference.own_path;
         let others = row_path - reference.row_path;
-        let fluid = self.mass * (count as f64 * own + others);
-        let bound = self.lipschitz * (fluid + self.boundary_weight[i] * own);
-        reference.rho + bound * (1.0 + SLACK) <= self.limit
+        let round_off = CANCELLATION * increment(self.path[i], row_path);
+        reference.rho + increment(own, others) * (1.0 + SLACK) + round_off <= self.limit
     }
 
     /// The reference of constraint `i` summed now to `rho`, its neighbours' paths to

@@ -125,7 +125,9 @@ impl ConstraintSet<'_> {
     /// Projects every constraint of the iterate `x` (the local step), in parallel chunks of
     /// `ROW_CHUNK` constraints, each appending to its own buffer. `activity` follows the
     /// iterates from one local step to the next on the same neighbourhoods and skips the
-    /// density sums of the constraints it proves inactive (docs/design.md §2.7.1).
+    /// density sums of the constraints it proves inactive (docs/design.md §2.7.1). One
+    /// activity must serve one constraint set: its state is keyed to the neighbour lists,
+    /// not to the mass, the kernel or the boundary.
     pub fn project(
         &self,
         params: &LocalProjection,

@@ -63,14 +63,17 @@ fn a_local_step_with_proofs_projects_as_one_that_sums_every_density() {
     };
     let mut kept = Activity::default();
     let mut active_counts = Vec::new();
-    for _ in 0..6 {
+    // Small moves, which the proofs follow, and large ones (a tenth of the spacing), after
+    // which the sums decide again and become the new references.
+    for pass in 0..8 {
         let (mut with, mut without) = (Projections::default(), Projections::default());
         set.project(&params, &fluid, &mut kept, &mut with);
         set.project(&params, &fluid, &mut Activity::default(), &mut without);
         assert_eq!(with, without);
         active_counts.push((0..fluid.len()).filter(|&i| with.active(i)).count());
         for p in fluid.iter_mut() {
-            *p += Vec3::new(rng.unit(), rng.unit(), rng.unit()).map(|c| c - 0.5) * 1e-5;
+            let size = if pass % 3 == 2 { 5e-3 } else { 1e-5 };
+            *p += Vec3::new(rng.unit(), rng.unit(), rng.unit()).map(|c| c - 0.5) * size;
         }
     }
     // Both kinds of constraint are present in every local step.
