@@ -336,35 +336,27 @@ impl NeighbourSearch {
         let mut boundary_rows = std::mem::take(&mut self.boundary_rows);
         let mut cursor = std::mem::take(&mut self.cursor);
         self.scan(fluid, &self.fluid_cells, fluid, true, &mut fluid_rows);
-        let fluid_fits = checked_pairs(&fluid_rows, 2);
         let this = &*self;
-        let ((), boundary_fits) = rayon::join(
-            || {
-                if fluid_fits.is_ok() {
-                    out.assemble_fluid(&fluid_rows, &mut cursor);
-                }
-            },
-            || {
-                this.scan(
-                    fluid,
-                    &this.boundary_cells,
-                    boundary,
-                    false,
-                    &mut boundary_rows,
-                );
-                checked_pairs(&boundary_rows, 1)
-            },
-        );
-        let fits = fluid_fits.and(boundary_fits);
+        let fits = checked_pairs(&fluid_rows, 2).and_then(|()| {
+            let ((), boundary_fits) = rayon::join(
+                || out.assemble_fluid(&fluid_rows, &mut cursor),
+                || {
+                    let (cells, rows) = (&this.boundary_cells, &mut boundary_rows);
+                    this.scan(fluid, cells, boundary, false, rows);
+                    checked_pairs(rows, 1)
+                },
+            );
+            boundary_fits
+        });
         match fits {
-            Ok(_) => {
+            Ok(()) => {
                 concatenate(&boundary_rows, &mut out.boundary);
                 out.generation = GENERATIONS.fetch_add(1, Ordering::Relaxed);
             }
             Err(_) => *out = Neighbours::default(),
         }
         (self.fluid_rows, self.boundary_rows, self.cursor) = (fluid_rows, boundary_rows, cursor);
-        fits.map(|_| ())
+        fits
     }
 
     /// The rows, per chunk of `CHUNK` fluid particles in parallel, of the slots of `points`
@@ -427,9 +419,9 @@ fn push_within(
     (end - before) as u32
 }
 
-/// The pairs the chunks' rows make when each stored one stands for `copies` (2 for the
-/// upper fluid rows), refused when u32 offsets cannot index them.
-fn checked_pairs(chunks: &[Rows], copies: u64) -> Result<u64, TooManyPairs> {
+/// Refuses the chunks' rows when the pairs they make, each stored one standing for `copies`
+/// (2 for the upper fluid rows), are more than u32 offsets index.
+fn checked_pairs(chunks: &[Rows], copies: u64) -> Result<(), TooManyPairs> {
     let stored: u64 = chunks
         .iter()
         .flat_map(|c| &c.counts)
@@ -442,7 +434,7 @@ fn checked_pairs(chunks: &[Rows], copies: u64) -> Result<u64, TooManyPairs> {
             limit: u64::from(u32::MAX),
         });
     }
-    Ok(pairs)
+    Ok(())
 }
 
 /// Joins the rows of the chunks into `out`, copying the indices in parallel; the pairs must
