@@ -104,39 +104,7 @@ impl World {
             boundary.extend(poisson_disk(&parts, r, 0x5eed + index as u64));
             obstacles.push(Arc::new(Obstacle { parts }));
         }
-        // A block must not reach into an obstacle; lattice points within 2r of its surface are
-        // not generated.
-        let clear = |p: &Vec3| {
-            obstacles
-                .iter()
-                .all(|o| !o.inside(p) && !o.near_surface(p, 2.0 * r))
-        };
-        let (mut x, mut v) = (Vec::new(), Vec::new());
-        for (k, block) in scene.fluid_blocks.iter().enumerate() {
-            let lattice = fill_block(block, r);
-            for (j, o) in obstacles.iter().enumerate() {
-                let inside = lattice.iter().filter(|p| o.inside(p)).count();
-                if inside > 0 {
-                    return Err(SceneError::Invalid {
-                        origin: scene.origin.clone(),
-                        field: format!("fluid_blocks[{k}]"),
-                        message: format!(
-                            "overlaps obstacles[{j}] ({inside} lattice points inside it)"
-                        ),
-                    });
-                }
-            }
-            let points: Vec<Vec3> = lattice.into_iter().filter(|p| clear(p)).collect();
-            v.extend(std::iter::repeat_n(
-                Vec3::from(block.velocity),
-                points.len(),
-            ));
-            x.extend(points);
-        }
-        for p in &scene.fluid_points {
-            x.push(Vec3::from(*p));
-            v.push(Vec3::zeros());
-        }
+        let (x, v) = fluid_particles(scene, &obstacles)?;
         let fluid = Fluid::new(x, v).map_err(|source| SceneError::Setup {
             origin: scene.origin.clone(),
             source,
@@ -159,6 +127,57 @@ impl World {
             .collect();
         Ok(Stepper::new(self.scheme, self.fluid, self.boundary)?.with_obstacles(regions))
     }
+}
+
+/// The fluid's positions and velocities: the blocks' lattice points clear of every obstacle
+/// (none within 2r of its surface), then the listed points; a block reaching into an
+/// obstacle, or a listed point inside one, is an error naming it.
+fn fluid_particles(
+    scene: &Scene,
+    obstacles: &[Arc<Obstacle>],
+) -> Result<(Vec<Vec3>, Vec<Vec3>), SceneError> {
+    let r = scene.particle_radius;
+    let invalid = |field: String, message: String| SceneError::Invalid {
+        origin: scene.origin.clone(),
+        field,
+        message,
+    };
+    let clear = |p: &Vec3| {
+        obstacles
+            .iter()
+            .all(|o| !o.inside(p) && !o.near_surface(p, 2.0 * r))
+    };
+    let (mut x, mut v) = (Vec::new(), Vec::new());
+    for (k, block) in scene.fluid_blocks.iter().enumerate() {
+        let lattice = fill_block(block, r);
+        for (j, o) in obstacles.iter().enumerate() {
+            let inside = lattice.iter().filter(|p| o.inside(p)).count();
+            if inside > 0 {
+                return Err(invalid(
+                    format!("fluid_blocks[{k}]"),
+                    format!("overlaps obstacles[{j}] ({inside} lattice points inside it)"),
+                ));
+            }
+        }
+        let points: Vec<Vec3> = lattice.into_iter().filter(|p| clear(p)).collect();
+        v.extend(std::iter::repeat_n(
+            Vec3::from(block.velocity),
+            points.len(),
+        ));
+        x.extend(points);
+    }
+    for (k, p) in scene.fluid_points.iter().enumerate() {
+        let p = Vec3::from(*p);
+        if let Some(j) = obstacles.iter().position(|o| o.inside(&p)) {
+            return Err(invalid(
+                format!("fluid_points[{k}]"),
+                format!("lies inside obstacles[{j}]"),
+            ));
+        }
+        x.push(p);
+        v.push(Vec3::zeros());
+    }
+    Ok((x, v))
 }
 
 /// The core parameters of a validated scene.

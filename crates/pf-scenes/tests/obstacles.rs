@@ -83,6 +83,32 @@ fn a_block_reaching_into_an_obstacle_is_an_error() {
 }
 
 #[test]
+fn a_listed_fluid_point_inside_an_obstacle_is_an_error() {
+    // The sphere of radius 0.2 (scale 0.4) around (0, 0.25, 0): a point 0.01 from its centre
+    // is inside, one 0.5 above it is not.
+    let scene_with = |point: &str| {
+        SCENE
+            .replace("MESH", "sphere")
+            .replace("\"max\": [0.5, 0.6, 0.5]", "\"max\": [-0.35, 0.6, -0.35]")
+            .replace(
+                "\"obstacles\"",
+                &format!("\"fluid_points\": [[0.4, 0.9, 0.4], {point}],\n  \"obstacles\""),
+            )
+    };
+    let inside = parse(&scene_with("[0, 0.25, 0.01]"), "test.json").unwrap();
+    let e = World::build(&inside).unwrap_err().to_string();
+    assert!(
+        e.contains("test.json")
+            && e.contains("fluid_points[1]")
+            && e.contains("inside obstacles[0]"),
+        "{e}"
+    );
+    let outside = parse(&scene_with("[0, 0.75, 0]"), "test.json").unwrap();
+    let world = World::build(&outside).unwrap();
+    assert!(world.fluid.positions().contains(&Vec3::new(0.0, 0.75, 0.0)));
+}
+
+#[test]
 fn no_fluid_particle_is_generated_next_to_an_obstacle() {
     // A box [-0.18, 0.22] x [0.05, 0.45] x [-0.2, 0.2] and a block whose last lattice column
     // (x = -0.20) lies 0.02 from its face: that column is not generated.
