@@ -611,11 +611,13 @@ fn adaptive_chebyshev_leaves_an_easy_step_as_jacobi_1_computes_it() {
     assert!(unaccelerated > 0, "the first step of a dam at rest is easy");
 }
 
-/// The new accelerators give the same bits on 1 and 2 threads.
+/// Every built-in solver (LDLT's factorisation runs in the rayon pool) and the accelerators
+/// give the same bits on 1 and 2 threads.
 #[test]
-fn anderson_and_adaptive_chebyshev_are_thread_count_independent() {
+fn every_solver_is_thread_count_independent() {
     let sc = scene("dam_break_small.json", "selection");
-    for spec in ["jacobi-1+anderson:m=5", "chebyshev:rho=adaptive"] {
+    let builtin = pf_solvers::builtin::BACKENDS.iter().map(|b| b.entry.name);
+    for spec in builtin.chain(["jacobi-1+anderson:m=5", "chebyshev:rho=adaptive"]) {
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
