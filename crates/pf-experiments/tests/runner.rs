@@ -1,6 +1,7 @@
 //! The runner: cases run alone in order, a failed case is recorded and the next one runs,
 //! a case that needs a failed one fails with that reason, results land atomically in
-//! cases/<id>/, and a complete case is never redone unless its description changed.
+//! cases/<id>/, and a complete case is never redone unless its description or the build
+//! that made it changed.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -96,6 +97,35 @@ fn complete_cases_are_skipped_and_changed_ones_rerun() {
     let results = runner(dir.path()).run(&plan(4)).unwrap();
     assert_eq!(results.get("ok").unwrap().figures.steps, 4);
     assert_eq!(summary_bytes(dir.path(), "after"), before);
+}
+
+#[test]
+fn a_case_made_by_another_build_is_rerun() {
+    let dir = tempfile::tempdir().unwrap();
+    runner(dir.path()).run(&plan(3)).unwrap();
+    let after = summary_bytes(dir.path(), "after");
+    // The summary of "ok" as another commit (or compiler, or flags) would have written it.
+    let path = case_dir(dir.path(), "ok").join("summary.json");
+    let mut summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    summary["metadata"]["commit"] = "0123456789abcdef0123456789abcdef01234567".into();
+    std::fs::write(&path, serde_json::to_vec_pretty(&summary).unwrap()).unwrap();
+    let results = runner(dir.path()).run(&plan(3)).unwrap();
+    let rerun: serde_json::Value =
+        serde_json::from_slice(&summary_bytes(dir.path(), "ok")).unwrap();
+    assert_eq!(rerun["metadata"]["commit"], env!("PFBENCH_GIT_COMMIT"));
+    assert_eq!(results.get("ok").unwrap().status, RunStatus::Completed);
+    // Only that case: the others are this build's.
+    assert_eq!(summary_bytes(dir.path(), "after"), after);
+    // A rustflags change is another build too.
+    let mut summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    summary["metadata"]["rustflags"] = "-C target-cpu=native".into();
+    std::fs::write(&path, serde_json::to_vec_pretty(&summary).unwrap()).unwrap();
+    runner(dir.path()).run(&plan(3)).unwrap();
+    let rerun: serde_json::Value =
+        serde_json::from_slice(&summary_bytes(dir.path(), "ok")).unwrap();
+    assert_eq!(rerun["metadata"]["rustflags"], env!("PFBENCH_RUSTFLAGS"));
 }
 
 #[test]

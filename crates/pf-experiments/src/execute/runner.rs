@@ -32,10 +32,19 @@ pub fn case_dir(dir: &Path, id: &str) -> PathBuf {
     dir.join("cases").join(id)
 }
 
-/// The summary of a complete case whose description is `case`, if there is one.
+/// The summary of a complete case whose description is `case`, made by this build, if
+/// there is one.
 pub fn complete(dir: &Path, case: &Case) -> Option<CaseSummary> {
     let summary: CaseSummary = read(&case_dir(dir, &case.id).join(SUMMARY)).ok()?;
-    (summary.case.as_ref() == Some(case)).then_some(summary)
+    (summary.case.as_ref() == Some(case) && summary.metadata.is_this_build()).then_some(summary)
+}
+
+/// The commit of another build that made case `case` as described, whose result a run
+/// with this build replaces.
+fn other_build(dir: &Path, case: &Case) -> Option<String> {
+    let summary: CaseSummary = read(&case_dir(dir, &case.id).join(SUMMARY)).ok()?;
+    (summary.case.as_ref() == Some(case) && !summary.metadata.is_this_build())
+        .then_some(summary.metadata.commit)
 }
 
 /// The summaries of the cases run so far, in plan order.
@@ -251,7 +260,7 @@ impl Runner {
             }
             let summary = match complete(&self.dir, case) {
                 Some(s) => s,
-                None => match self.run_case(case)? {
+                None => match self.run_case_of(k, total, case)? {
                     CaseRun::Done(s) => *s,
                     CaseRun::Interrupted => {
                         results.interrupted = true;
@@ -319,6 +328,19 @@ impl Runner {
             bail!("case {}: interrupted; nothing written", case.id);
         }
         self.finish(case, summary)
+    }
+
+    /// Runs case `k` of `total` (or leaves it to the process that holds its claim), saying
+    /// so when it replaces a result of another build.
+    fn run_case_of(&mut self, k: usize, total: usize, case: &Case) -> Result<CaseRun> {
+        if let Some(commit) = other_build(&self.dir, case).filter(|_| !self.quiet) {
+            eprintln!(
+                "[{}/{total}] {}: made by another build (commit {commit}); run again with this one",
+                k + 1,
+                case.label
+            );
+        }
+        self.run_case(case)
     }
 
     /// Runs one case (or leaves it to the process that holds its claim).

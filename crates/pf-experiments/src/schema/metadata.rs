@@ -46,6 +46,15 @@ impl Metadata {
             date: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
         }
     }
+
+    /// Whether this binary's build (commit, compiler, profile and flags) made the result
+    /// described: a resumed experiment keeps only such cases (docs/design.md §7), so that
+    /// no table mixes builds.
+    pub fn is_this_build(&self) -> bool {
+        let this = Self::collect(self.threads);
+        (&self.commit, &self.rustc, &self.profile, &self.rustflags)
+            == (&this.commit, &this.rustc, &this.profile, &this.rustflags)
+    }
 }
 
 fn cpu_model() -> String {
