@@ -9,8 +9,15 @@
 #   compare_small threads table1 rho_sweep convergence stability bounds validation
 #   paper_scenes solvers accelerators perf
 # WHOLE=1 adds `whole`: the 2 s whole runs of results/table1_whole/ and of the accelerators
-# (hours per case at 88k on a 2-core machine; they resume, so a cut-off run goes on).
+# (hours per case at 88k on a 2-core machine).
 # BIN=... uses a built binary (copy it out of target/ first); default: a fresh release build.
+#
+# It resumes: each part that ends is marked done for this binary (its SHA-256) in
+# $REPRODUCE_STATE (default target/reproduce-all/), and the same command again, with the
+# same BIN, skips the marked parts; the whole runs also keep the cases this build completed
+# (`--resume`). So a reproduction cut off (the end of a session, a reboot) goes on where it
+# stopped. RESTART=1 forgets the marks of this binary first. The accelerators stage is five
+# parts (sweeps, table, centered, params, trace), `whole` two (table1, accelerators).
 # On a 2-core machine, without `whole`: about 8 hours.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,9 +25,26 @@ source scripts/lib/pfbench.sh
 export BIN=$bin
 stages=${STAGES:-"compare_small threads table1 rho_sweep convergence stability bounds validation paper_scenes solvers accelerators perf"}
 [ "${WHOLE:-0}" = 1 ] && stages="$stages whole"
+known=" compare_small threads table1 rho_sweep convergence stability bounds validation paper_scenes solvers accelerators perf whole "
 for stage in $stages; do
-  echo "reproduce-all: $stage, $(date -u +%FT%TZ)"
-  case $stage in
+  [[ $known == *" $stage "* ]] || { echo "reproduce-all: unknown stage '$stage'; stages:$known" >&2; exit 2; }
+done
+marks=${REPRODUCE_STATE:-target/reproduce-all}/$(sha256sum "$bin" | cut -c1-16)
+[ "${RESTART:-0}" = 1 ] && rm -rf "$marks"
+
+# The parts of stage $1, each run and marked on its own.
+parts_of() {
+  case $1 in
+  accelerators) echo accelerators.sweeps accelerators.table accelerators.centered \
+    accelerators.params accelerators.trace ;;
+  whole) echo whole.table1 whole.accelerators ;;
+  *) echo "$1" ;;
+  esac
+}
+
+# Runs part $1.
+run_part() {
+  case $1 in
   compare_small) scripts/compare-small.sh ;;
   threads) scripts/dam-break-30k-threads.sh ;;
   table1) scripts/reproduce-table1.sh ;;
@@ -40,17 +64,29 @@ for stage in $stages; do
       --resume --quiet ;;
   paper_scenes) scripts/paper-scenes.sh ;;
   solvers) scripts/solvers-30k.sh ;;
-  accelerators)
-    STAGE="sweeps table centered params" scripts/accelerators.sh
+  accelerators.sweeps | accelerators.table | accelerators.centered | accelerators.params)
+    STAGE=${1#accelerators.} scripts/accelerators.sh ;;
+  accelerators.trace)
     experiment convergence bench-scenes/dam_break_88k.json --step 74 \
       --solvers jacobi-1,chebyshev:rho=0.83,chebyshev:rho=adaptive --iterations 100 \
       --reference-iterations 300 --threads 2 --out results/accelerators/trace_88k_step75 \
       --force --quiet ;;
   perf) scripts/perf.sh ;;
-  whole)
-    scripts/table1-whole.sh
-    STAGE=whole scripts/accelerators.sh ;;
-  *) echo "reproduce-all: unknown stage '$stage'" >&2; exit 2 ;;
+  whole.table1) scripts/table1-whole.sh ;;
+  whole.accelerators) STAGE=whole scripts/accelerators.sh ;;
   esac
+}
+
+for stage in $stages; do
+  for part in $(parts_of "$stage"); do
+    if [ -e "$marks/$part" ]; then
+      echo "reproduce-all: $part done by this binary at $(cat "$marks/$part"); skipped"
+      continue
+    fi
+    echo "reproduce-all: $part, $(date -u +%FT%TZ)"
+    run_part "$part"
+    mkdir -p "$marks"
+    date -u +%FT%TZ > "$marks/$part"
+  done
 done
 "$bin" report results
