@@ -35,16 +35,21 @@ pub fn case_dir(dir: &Path, id: &str) -> PathBuf {
 /// The summary of a complete case whose description is `case`, made by this build, if
 /// there is one.
 pub fn complete(dir: &Path, case: &Case) -> Option<CaseSummary> {
-    let summary: CaseSummary = read(&case_dir(dir, &case.id).join(SUMMARY)).ok()?;
-    (summary.case.as_ref() == Some(case) && summary.metadata.is_this_build()).then_some(summary)
+    described(dir, case).filter(|s| s.metadata.is_this_build())
 }
 
 /// The commit of another build that made case `case` as described, whose result a run
 /// with this build replaces.
 fn other_build(dir: &Path, case: &Case) -> Option<String> {
+    described(dir, case)
+        .filter(|s| !s.metadata.is_this_build())
+        .map(|s| s.metadata.commit)
+}
+
+/// The summary in case `case`'s directory, if it describes `case`.
+fn described(dir: &Path, case: &Case) -> Option<CaseSummary> {
     let summary: CaseSummary = read(&case_dir(dir, &case.id).join(SUMMARY)).ok()?;
-    (summary.case.as_ref() == Some(case) && !summary.metadata.is_this_build())
-        .then_some(summary.metadata.commit)
+    (summary.case.as_ref() == Some(case)).then_some(summary)
 }
 
 /// The summaries of the cases run so far, in plan order.
