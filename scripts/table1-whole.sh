@@ -5,8 +5,8 @@
 # results/table1_whole/<scene>/fixed_2ms/ and results/table1_whole/<scene>/cfl/.
 # SCENES="..." runs a subset, CONTROLS="cfl" one control; BIN=... uses a built binary
 # (copy it out of target/ first, so that a build cannot change it during the hours of a
-# run); --resume keeps the cases already complete, so a run cut off by the end of a
-# session goes on where it stopped.
+# run); --resume keeps the cases the same build already completed, so a run cut off by
+# the end of a session goes on where it stopped (with the same BIN).
 #
 # No reference run by default (REFERENCE=none; REFERENCE=diagonal runs one): after 2 s of a
 # splashing flow every run, the reference included, is about 10 d from every other (the

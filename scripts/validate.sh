@@ -4,7 +4,7 @@
 # results/validation/. SOLVERS="..." picks the solvers (default: the default solver
 # `diagonal` and Table 1's six), RADII="..." the particle radii (default 0.02 m; the
 # resolution study runs RADII=0.025,0.02,0.015 with one solver, OUT=results/validation_resolution);
-# BIN=... uses a built binary; --resume keeps the cases already complete.
+# BIN=... uses a built binary; --resume keeps the cases the same build already completed.
 # On a 2-core machine each 6 s run at r = 20 mm (9,360 particles) takes about 6 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
