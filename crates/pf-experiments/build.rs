@@ -11,7 +11,11 @@ fn run(cmd: &str, args: &[&str]) -> Option<String> {
 
 fn main() {
     let commit = run("git", &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
-    let dirty = run("git", &["status", "--porcelain", "--untracked-files=no"])
+    // Only the files the binary is built from make it dirty: a run that rewrites a
+    // committed result (a plan.json under results/) does not change the build.
+    let status = ["status", "--porcelain", "--untracked-files=no", "--"];
+    let built_from = ["crates", "Cargo.toml", "Cargo.lock", ".cargo"];
+    let dirty = run("git", &[&status[..], &built_from].concat())
         .map(|s| !s.is_empty())
         .unwrap_or(false);
     let commit = if dirty {

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 /// Where and how a result was produced.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Metadata {
-    /// `git rev-parse HEAD` at build time (`-dirty` when the tree had changes).
+    /// `git rev-parse HEAD` at build time (`-dirty` when the sources it is built from had changes).
     pub commit: String,
     /// pfbench version.
     pub version: String,
