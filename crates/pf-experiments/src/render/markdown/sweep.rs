@@ -57,7 +57,7 @@ pub fn sweep_text(report: &SweepReport) -> String {
     s
 }
 
-/// The tuning search: its start, every evaluation, the choice and what it cost.
+/// The tuning search: its start, a table of the evaluations in search order, the choice and what it cost.
 pub fn tune_text(report: &TuneReport) -> String {
     let mut s = String::new();
     let _ = writeln!(
@@ -69,10 +69,16 @@ pub fn tune_text(report: &TuneReport) -> String {
         report.probe_ratio,
         report.rho_0
     );
-    for p in &report.evaluations {
+    let _ = writeln!(
+        s,
+        "| evaluation | rho | ms/step | outer it./step | status |"
+    );
+    let _ = writeln!(s, "|---:|---:|---:|---:|---|");
+    for (i, p) in report.evaluations.iter().enumerate() {
         let _ = writeln!(
             s,
-            "- rho = {:.4}: {:.2} ms/step, {:.2} outer it./step ({})",
+            "| {} | {:.4} | {:.2} | {:.2} | {} |",
+            i + 1,
             p.value,
             p.figures.mean_ms_per_step,
             p.figures.outer_iterations_per_step,
