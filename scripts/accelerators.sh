@@ -17,9 +17,8 @@
 # results/accelerators/residual/ (default: the paper's increment). TAUS=list sets the
 # table's stop tolerances (default 1e-3,3e-3,1e-2); WHOLE="0" runs the whole run of the 30k
 # scene alone ("1": the 88k).
-# On a 2-core machine (5424caf, 2026-12-19): sweeps 11 min, table 29 min, whole several hours
-# (42 min at 30k), centered 2 min,
-# params 3 min.
+# On a 2-core machine (5424caf, 2026-12-19): sweeps 11 min, table 29 min, centered 2 min,
+# params 3 min; whole several hours (42 min at 30k).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # BIN=path runs a binary built before (a copy outside target/, so that later builds do not
