@@ -2,7 +2,8 @@
 # Table 1 over whole runs: the 30k and 88k dam breaks for 2 s of simulated time, the
 # paper's six solvers at tau = 1e-3, under both time-step controls: a fixed 2 ms step and
 # the CFL step (the paper's setting), one trial each, 2 threads, phases of 0.25 s. Writes
-# results/table1_whole/<scene>/fixed_2ms/ and results/table1_whole/<scene>/cfl/.
+# results/table1_whole/<scene>/fixed_2ms/ and results/table1_whole/<scene>/cfl/, and (with the
+# 30k fixed step) `cg-1` with the speed-gain bound in results/table1_whole/dam_break_30k/fixed_2ms_speed_gain/.
 # SCENES="..." runs a subset, CONTROLS="cfl" one control; BIN=... uses a built binary
 # (copy it out of target/ first, so that a build cannot change it during the hours of a
 # run); --resume keeps the cases the same build already completed, so a run cut off by
@@ -27,3 +28,11 @@ for s in ${SCENES:-dam_break_30k dam_break_88k}; do
       --threads 2 --out "${OUT:-results/table1_whole}/$s/$name" --resume
   done
 done
+# `cg-1`, which diverges in the 30k run under the fixed 2 ms step, once more with the
+# speed-gain bound (README, "With the speed-gain bound"), when that run is among these.
+if [[ " ${SCENES:-dam_break_30k} " == *" dam_break_30k "* && " ${CONTROLS:-fixed:0.002} " == *" fixed:0.002 "* ]]; then
+  experiment compare bench-scenes/dam_break_30k.json --solvers cg-1 --max-speed-gain 0.05 \
+    --duration 2 --time-step fixed:0.002 --tau 1e-3 --repeat 1 --reference none \
+    --max-deviation 1000 --threads 2 --out "${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms_speed_gain" \
+    --resume
+fi
