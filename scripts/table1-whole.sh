@@ -20,19 +20,23 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/pfbench.sh
-for s in ${SCENES:-dam_break_30k dam_break_88k}; do
-  for control in ${CONTROLS:-fixed:0.002 cfl}; do
+scenes=${SCENES:-dam_break_30k dam_break_88k}
+controls=${CONTROLS:-fixed:0.002 cfl}
+# One whole run: scene $1, time-step control $2, into $3; further arguments go to compare.
+whole() {
+  experiment compare "bench-scenes/$1.json" --duration 2 --time-step "$2" \
+    --tau 1e-3 --repeat 1 --reference "${REFERENCE:-none}" --max-deviation 1000 \
+    --threads 2 --out "$3" --resume "${@:4}"
+}
+for s in $scenes; do
+  for control in $controls; do
     name=$([ "$control" = cfl ] && echo cfl || echo fixed_2ms)
-    experiment compare "bench-scenes/$s.json" --duration 2 --time-step "$control" \
-      --tau 1e-3 --repeat 1 --reference "${REFERENCE:-none}" --max-deviation 1000 \
-      --threads 2 --out "${OUT:-results/table1_whole}/$s/$name" --resume
+    whole "$s" "$control" "${OUT:-results/table1_whole}/$s/$name"
   done
 done
 # `cg-1`, which diverges in the 30k run under the fixed 2 ms step, once more with the
 # speed-gain bound (README, "With the speed-gain bound"), when that run is among these.
-if [[ " ${SCENES:-dam_break_30k} " == *" dam_break_30k "* && " ${CONTROLS:-fixed:0.002} " == *" fixed:0.002 "* ]]; then
-  experiment compare bench-scenes/dam_break_30k.json --solvers cg-1 --max-speed-gain 0.05 \
-    --duration 2 --time-step fixed:0.002 --tau 1e-3 --repeat 1 --reference none \
-    --max-deviation 1000 --threads 2 --out "${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms_speed_gain" \
-    --resume
+if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]]; then
+  whole dam_break_30k fixed:0.002 "${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms_speed_gain" \
+    --solvers cg-1 --max-speed-gain 0.05
 fi
