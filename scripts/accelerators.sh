@@ -6,7 +6,10 @@
 #   sweeps   coarse rho sweeps (0.77-0.98, step 0.03) per paper scene -> results/accelerators/rho_<scene>/
 #   table    Table 1's 80 steps, the four paper scenes, 3,3,1,1 trials -> results/accelerators/table/
 #   whole    2 s of the 30k and 88k dam breaks, no reference run (as in
-#            table1-whole.sh: whole trajectories separate)          -> results/accelerators/whole/
+#            table1-whole.sh: whole trajectories separate); the 30k under the fixed 2 ms
+#            step, the 88k under the CFL step (at 88k the fixed 2 ms step lets every solver
+#            but the exact LDLT solve blow up from step 565-665, README "The 88k whole run,
+#            fixed 2 ms step")              -> results/accelerators/whole/<scene>/<control>/
 #   centered the 30k dam break in the centered formulation: one Jacobi sweep and Jacobi-
 #            preconditioned CG under each accelerator (an ldlt step costs ~4 s at 30k;
 #            the reference is jacobi-1 at tau/100, not ldlt, for the same reason)
@@ -16,7 +19,7 @@
 # `table`, `whole` and `centered` under the residual stop measure (docs/design.md §5.1) into
 # results/accelerators/residual/ (default: the paper's increment). TAUS=list sets the
 # table's stop tolerances (default 1e-3,3e-3,1e-2); WHOLE="0" runs the whole run of the 30k
-# scene alone ("1": the 88k).
+# scene alone ("1": the 88k); TIME_STEP=cfl or fixed:0.002 sets both scenes' control.
 # On a 2-core machine (5424caf, 2026-12-19): sweeps 11 min, table 29 min, centered 2 min,
 # params 3 min; whole: 42 min at 30k (7a8e94f, Intel Xeon VM), hours at 88k.
 set -euo pipefail
@@ -53,9 +56,10 @@ for stage in $stages; do
     best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
     for i in ${WHOLE:-0 1}; do
       s=${scenes[$i]}
+      step=${TIME_STEP:-$([ "$i" = 1 ] && echo cfl || echo fixed:0.002)}
       experiment compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
-        --tau 1e-3 --duration 2 --time-step fixed:0.002 --repeat 1 --threads 2 \
-        --reference none --stop-on "$stop_on" --out "$runs/whole/$s" --resume --quiet
+        --tau 1e-3 --duration 2 --time-step "$step" --repeat 1 --threads 2 \
+        --reference none --stop-on "$stop_on" --out "$runs/whole/$s/$(control_dir "$step")" --resume --quiet
     done ;;
   centered)
     experiment compare bench-scenes/dam_break_30k.json --formulation centered \

@@ -30,8 +30,7 @@ whole() {
 }
 for s in $scenes; do
   for control in $controls; do
-    name=$([ "$control" = cfl ] && echo cfl || echo fixed_2ms)
-    whole "$s" "$control" "${OUT:-results/table1_whole}/$s/$name"
+    whole "$s" "$control" "${OUT:-results/table1_whole}/$s/$(control_dir "$control")"
   done
 done
 # `cg-1`, which diverges in the 30k run under the fixed 2 ms step, once more with the

@@ -7,6 +7,7 @@
 #                             and a wait for the collect job, whose state decides
 #   single CMD ARGS...        a command that cannot be planned (run, tune-rho): here, or
 #                             with PFBENCH_SLURM=1 as one job (srun, the CPUs of --threads)
+#   control_dir STEP          the directory name of a --time-step value: cfl, fixed_2ms ...
 # With PFBENCH_SLURM=1, BIN and the repository must be on a filesystem the nodes see.
 if [ -z "${BIN:-}" ]; then
   cargo build --release -p pf-bench
@@ -24,6 +25,14 @@ option_value() {
     case $a in "$name="*) echo "${a#*=}"; return ;; esac
     prev=$a
   done
+}
+
+control_dir() {
+  case $1 in
+  cfl) echo cfl ;;
+  fixed:*) echo "fixed_$(python3 -c "import sys; print(f'{float(sys.argv[1]) * 1000:g}')" "${1#fixed:}")ms" ;;
+  *) echo "control_dir: unknown time step '$1'" >&2; return 2 ;;
+  esac
 }
 
 experiment() {
