@@ -30,7 +30,7 @@ option_value() {
 control_dir() {
   case $1 in
   cfl) echo cfl ;;
-  fixed:*) echo "fixed_$(python3 -c "import sys; print(f'{float(sys.argv[1]) * 1000:g}')" "${1#fixed:}")ms" ;;
+  fixed:*) awk -v h="${1#fixed:}" 'BEGIN { printf "fixed_%gms\n", h * 1000 }' ;;
   *) echo "control_dir: unknown time step '$1'" >&2; return 2 ;;
   esac
 }
