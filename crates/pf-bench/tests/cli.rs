@@ -1104,8 +1104,19 @@ fn compare_runs_a_duration_under_an_overridden_time_step_and_cuts_it_into_phases
     assert_eq!(summary["scene"]["time_step"]["fixed"], 0.004);
     assert_eq!(summary["scene"]["projection"]["relaxation"], "none");
     assert!(summary["machine"]["load_before"].as_array().unwrap().len() == 3);
+    // The stolen share of CPU time: recorded per case, carried to the entry and the table.
+    let steal = summary["machine"]["steal"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&steal), "{steal}");
+    assert_eq!(run["timing"]["steal_max"].as_f64(), Some(steal));
     let md = std::fs::read_to_string(out.join("table.md")).unwrap();
     assert!(md.contains("## Phases: hydrostatic_column"), "{md}");
+    let stolen = format!(
+        "the hypervisor stole up to {:.1}% of the machine's CPU time",
+        100.0 * steal
+    );
+    assert!(md.contains(&stolen), "{md}");
+    let csv = std::fs::read_to_string(out.join("table.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains(",steal_max,"), "{csv}");
     assert!(
         out.join("ms_per_step_over_time-hydrostatic_column.png")
             .is_file()

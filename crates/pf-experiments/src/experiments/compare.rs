@@ -20,7 +20,7 @@ use super::options::{
 };
 use super::phases::phases;
 use super::setup::Setup;
-use super::stats::{machines, spread_of};
+use super::stats::{machines, spread_of, steal_max};
 use crate::execute::case::FINAL_POSITIONS;
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
@@ -362,6 +362,7 @@ fn collect_scene(
             result.timing = Some(Timing {
                 mean_ms_per_step: spread_of(&means),
                 machines: machines(trials.iter().map(|(_, t)| *t)),
+                steal_max: steal_max(trials.iter().map(|(_, t)| *t)),
             });
             runs.push(result);
         }

@@ -50,6 +50,13 @@ pub fn spread_of(values: &[f64]) -> Spread {
     }
 }
 
+/// The largest share of CPU time stolen during one of `summaries` (none where none recorded it).
+pub fn steal_max<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Option<f64> {
+    summaries
+        .filter_map(|s| s.machine.steal)
+        .max_by(f64::total_cmp)
+}
+
 /// The machines `summaries` ran on, `host (CPU model)`, sorted, each once.
 pub fn machines<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Vec<String> {
     let labels: Vec<String> = summaries

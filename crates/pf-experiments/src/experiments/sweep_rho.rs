@@ -13,7 +13,7 @@ use pf_scenes::format::StopMeasureSpec;
 use super::options::{Grid, OutputArgs, at_least_one, parse_grid, parse_stop_measure};
 use super::rho::{argmin, with_param, with_rho_text};
 use super::setup::Setup;
-use super::stats::{machines, spread_of};
+use super::stats::{machines, spread_of, steal_max};
 use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::render::publish;
@@ -79,6 +79,7 @@ pub fn point(value: f64, trials: &[&CaseSummary]) -> SweepPoint {
         timing: Some(Timing {
             mean_ms_per_step: spread_of(&means),
             machines: machines(trials.iter().copied()),
+            steal_max: steal_max(trials.iter().copied()),
         }),
     }
 }

@@ -40,6 +40,8 @@ pub struct TableRow<'a> {
     /// Bootstrap 95% interval of that median.
     ms_per_step_ci_low: f64,
     ms_per_step_ci_high: f64,
+    /// Largest share of CPU time stolen by the hypervisor during one of its trials (0-1).
+    steal_max: Option<f64>,
     /// The first trial's figures from here on.
     mean_ms_per_step: f64,
     median_ms_per_step: f64,
@@ -97,6 +99,7 @@ fn table_row<'a>(
         ms_per_step_max: spread.map_or(run.ms_per_step(), |s| s.max),
         ms_per_step_ci_low: lo,
         ms_per_step_ci_high: hi,
+        steal_max: run.timing.as_ref().and_then(|t| t.steal_max),
         mean_ms_per_step: f.mean_ms_per_step,
         median_ms_per_step: f.median_ms_per_step,
         mean_neighbour_ms: f.mean_neighbour_ms,

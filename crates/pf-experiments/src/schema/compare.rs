@@ -101,6 +101,14 @@ pub struct Timing {
     /// reports written before they were recorded: one machine).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub machines: Vec<String>,
+    /// The largest share of CPU time the hypervisor stole during one of its trials (0-1;
+    /// none in reports whose cases did not record it).
+    #[serde(
+        default,
+        with = "real::option",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub steal_max: Option<f64>,
 }
 
 /// One run of a comparison.
@@ -241,6 +249,13 @@ impl SceneResult {
         self.table_runs()
             .filter(|r| r.artifact_free())
             .min_by(|a, b| a.ms_per_step().total_cmp(&b.ms_per_step()))
+    }
+
+    /// The table run with the largest recorded steal share, and that share.
+    pub fn most_stolen(&self) -> Option<(&RunResult, f64)> {
+        self.table_runs()
+            .filter_map(|r| Some((r, r.timing.as_ref()?.steal_max?)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
     }
 
     /// The machines the table's runs were timed on (more than one: no winner is declared).

@@ -99,6 +99,14 @@ pub struct MachineState {
     /// The same after it.
     #[serde(with = "super::real::vec")]
     pub load_after: Vec<f64>,
+    /// Share of the machine's CPU time that the hypervisor stole during the case (0-1, from
+    /// /proc/stat): on a shared VM a case timed under steal is slower by about that share.
+    /// None where /proc/stat cannot be read, and in results written before it was recorded.
+    #[serde(default, with = "super::real::option")]
+    pub steal: Option<f64>,
+    /// The CPU time counters at the start of the case (not written).
+    #[serde(skip)]
+    ticks_before: Option<CpuTicks>,
 }
 
 impl MachineState {
@@ -114,13 +122,63 @@ impl MachineState {
             .map(|g| g.trim().to_string()),
             load_before: load_average(),
             load_after: Vec::new(),
+            steal: None,
+            ticks_before: CpuTicks::now(),
         }
     }
 
-    /// Records the load after the case.
+    /// Records the load after the case and the share of CPU time stolen since the start.
     pub fn finish(mut self) -> Self {
         self.load_after = load_average();
+        self.steal = CpuTicks::now()
+            .zip(self.ticks_before.take())
+            .and_then(|(after, before)| after.steal_since(&before));
         self
+    }
+}
+
+/// The machine's cumulative CPU time, all CPUs (the `cpu` line of /proc/stat, in ticks).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct CpuTicks {
+    /// Ticks stolen by the hypervisor.
+    steal: u64,
+    /// Every tick: user, nice, system, idle, iowait, irq, softirq and steal (guest time is
+    /// counted in user already).
+    total: u64,
+}
+
+impl CpuTicks {
+    /// The counters now (none where /proc/stat cannot be read).
+    fn now() -> Option<Self> {
+        Self::parse(&std::fs::read_to_string("/proc/stat").ok()?)
+    }
+
+    /// The counters of the aggregate `cpu` line of a /proc/stat text.
+    fn parse(stat: &str) -> Option<Self> {
+        let line = stat.lines().find(|l| l.starts_with("cpu "))?;
+        let ticks: Vec<u64> = line
+            .split_whitespace()
+            .skip(1)
+            .take(8)
+            .map(str::parse)
+            .collect::<Result<_, _>>()
+            .ok()?;
+        (ticks.len() == 8).then(|| Self {
+            steal: ticks[7],
+            total: ticks.iter().sum(),
+        })
+    }
+
+    /// The stolen share of the CPU time between `before` and these counters (0 when no tick
+    /// passed; none when a counter went back).
+    fn steal_since(&self, before: &Self) -> Option<f64> {
+        let total = self.total.checked_sub(before.total)?;
+        let steal = self.steal.checked_sub(before.steal)?;
+        Some(if total == 0 {
+            0.0
+        } else {
+            steal as f64 / total as f64
+        })
     }
 }
 
@@ -134,4 +192,41 @@ fn load_average() -> Vec<f64> {
                 .collect()
         })
         .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BEFORE: &str =
+        "cpu  5786716 2447 206999 693746 4154 0 2226 178316 0 0\ncpu0 1 2 3 4 5 6 7 8 0 0\n";
+    const AFTER: &str =
+        "cpu  5786956 2447 207009 693766 4154 0 2236 178416 0 0\ncpu0 1 2 3 4 5 6 7 8 0 0\n";
+
+    #[test]
+    fn the_stolen_share_is_the_steal_ticks_over_every_tick_between_two_readings() {
+        let before = CpuTicks::parse(BEFORE).unwrap();
+        let after = CpuTicks::parse(AFTER).unwrap();
+        // 240 user + 10 system + 20 idle + 10 softirq + 100 steal = 380 ticks.
+        assert_eq!(after.total - before.total, 380);
+        assert_eq!(after.steal_since(&before), Some(100.0 / 380.0));
+        assert_eq!(before.steal_since(&before), Some(0.0), "no tick passed");
+        assert_eq!(before.steal_since(&after), None, "counters went back");
+    }
+
+    #[test]
+    fn a_stat_text_without_a_whole_cpu_line_gives_no_counters() {
+        assert_eq!(CpuTicks::parse("cpu0 1 2 3 4 5 6 7 8\n"), None);
+        assert_eq!(CpuTicks::parse("cpu  1 2 3 4 5\n"), None);
+        assert_eq!(CpuTicks::parse("cpu  1 2 x 4 5 6 7 8\n"), None);
+    }
+
+    #[test]
+    fn a_case_records_a_share_between_zero_and_one_where_proc_stat_exists() {
+        let state = MachineState::start().finish();
+        if std::path::Path::new("/proc/stat").exists() {
+            let steal = state.steal.expect("steal recorded");
+            assert!((0.0..=1.0).contains(&steal), "{steal}");
+        }
+    }
 }

@@ -139,9 +139,20 @@ fn trials_text(report: &CompareReport) -> String {
     format!("trials ({})", per_scene.join(", "))
 }
 
-/// A line for each scene whose runs were timed on more than one machine: no winner.
+/// A line for each scene whose runs were timed on more than one machine (no winner), and
+/// one naming the largest share of CPU time the hypervisor stole during a trial.
 fn machine_lines(s: &mut String, report: &CompareReport) {
     for scene in &report.scenes {
+        if let Some((run, steal)) = scene.most_stolen() {
+            let _ = writeln!(
+                s,
+                "\n{}: the hypervisor stole up to {:.1}% of the machine's CPU time during a trial ({} at tau {:e}; each entry's largest share is `steal_max` in table.csv): a trial timed under steal is slower by about its share.",
+                scene.name,
+                100.0 * steal,
+                run.solver.spec,
+                run.tau
+            );
+        }
         let machines = scene.machines();
         if machines.len() > 1 {
             let _ = writeln!(
