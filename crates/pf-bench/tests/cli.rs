@@ -216,6 +216,21 @@ fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// The largest `machine.steal` of the cases under `cases` whose names start with `prefix`.
+fn largest_steal(cases: &Path, prefix: &str) -> Option<f64> {
+    std::fs::read_dir(cases)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+        .map(|p| {
+            let steal = json(&p.join("summary.json"))["machine"]["steal"].as_f64();
+            let steal = steal.expect("every case records its steal");
+            assert!((0.0..=1.0).contains(&steal), "{steal}");
+            steal
+        })
+        .reduce(f64::max)
+}
+
 /// Bold in table.md is the fastest artifact-free run at the table's tau (1e-2), and so is
 /// the one `fastest_artifact_free` row of table.csv.
 fn assert_bold_is_the_fastest_artifact_free(
@@ -641,6 +656,15 @@ fn sweep_rho_reports_the_fastest_rho_it_ran() {
         stdout.contains(&format!("best rho = {best_rho:.4}")),
         "{stdout}"
     );
+    // The largest stolen share of the sweep's cases, named in its text and its CSV.
+    let worst = largest_steal(&out.join("cases"), "").unwrap();
+    let line = format!(
+        "dam_break_small: the hypervisor stole up to {:.1}% of the machine's CPU time",
+        100.0 * worst
+    );
+    assert!(stdout.contains(&line), "{stdout}");
+    let header = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(header.lines().next().unwrap().ends_with(",steal_max"));
     let stems = ["sweep_ms".to_string(), "sweep_iterations".to_string()];
     assert_plots(&out, &stems);
     std::fs::remove_file(out.join("sweep_ms.png")).unwrap();
@@ -1040,13 +1064,24 @@ fn perf_measures_each_scene_and_thread_count_in_its_own_process() {
     assert_eq!(rows[0]["speedup_vs_1_thread"], 1.0);
     let md = std::fs::read_to_string(out.join("perf.md")).unwrap();
     assert!(md.contains("| hydrostatic_column | 304 |"), "{md}");
-    assert_eq!(
-        std::fs::read_to_string(out.join("perf.csv"))
-            .unwrap()
-            .lines()
-            .count(),
-        3
+    // Each row's largest stolen share over its cases, and the largest of all in perf.md.
+    let worst = largest_steal(&out.join("cases"), "").unwrap();
+    for row in rows {
+        let threads = row["threads"].as_u64().unwrap();
+        let own = largest_steal(
+            &out.join("cases"),
+            &format!("hydrostatic_column-{threads}t-"),
+        );
+        assert_eq!(row["steal_max"].as_f64(), own, "{row}");
+    }
+    let line = format!(
+        "the hypervisor stole up to {:.1}% of the machine's CPU time",
+        100.0 * worst
     );
+    assert!(md.contains(&line), "{md}");
+    let csv = std::fs::read_to_string(out.join("perf.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3);
+    assert!(csv.lines().next().unwrap().ends_with(",steal_max"), "{csv}");
     // A missing scene is refused before anything runs.
     let o = pfbench(&[
         "perf",

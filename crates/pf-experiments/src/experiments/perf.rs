@@ -13,7 +13,7 @@ use pf_solvers::Registry;
 
 use super::options::{OutputArgs, at_least_one};
 use super::setup::Setup;
-use super::stats::{machines, spread_of};
+use super::stats::{machines, spread_of, steal_max};
 use crate::execute::runner::{Results, RunMode};
 use crate::output::dir::path_safe;
 use crate::render::publish;
@@ -238,7 +238,9 @@ fn row_of(
     let n = first.fluid_particles.max(1) as f64;
     let peak = base.iter().filter_map(|t| t.peak_rss_mib).reduce(f64::max);
     let means: Vec<f64> = base.iter().map(|t| t.figures.mean_ms_per_step).collect();
-    let timed_on = machines(base.iter().chain(extra.into_iter().flatten()).copied());
+    let trials = || base.iter().chain(extra.into_iter().flatten()).copied();
+    let timed_on = machines(trials());
+    let stolen = steal_max(trials());
     let extra = extra.filter(|_| timed_on.len() <= 1);
     PerfRow {
         scene: first.scene_name.clone(),
@@ -261,6 +263,7 @@ fn row_of(
         speedup_vs_1_thread: None,
         mean_ms_per_step_spread: Some(spread_of(&means)),
         machines: timed_on,
+        steal_max: stolen,
     }
 }
 

@@ -159,6 +159,8 @@ pub struct SweepRow<'a> {
     restarts_total: usize,
     density_error_mean: f64,
     density_error_max: f64,
+    /// Largest share of CPU time stolen by the hypervisor during one of its trials (0-1).
+    steal_max: Option<f64>,
 }
 
 fn sweep_row<'a>(param: &'a str, value: String, p: &'a SweepPoint) -> SweepRow<'a> {
@@ -175,6 +177,7 @@ fn sweep_row<'a>(param: &'a str, value: String, p: &'a SweepPoint) -> SweepRow<'
         restarts_total: f.restarts,
         density_error_mean: f.density_error_mean,
         density_error_max: f.density_error_max,
+        steal_max: p.timing.as_ref().and_then(|t| t.steal_max),
     }
 }
 
@@ -300,6 +303,8 @@ pub struct PerfCsvRow<'a> {
     peak_rss_mib: Option<f64>,
     bytes_per_fluid_particle: Option<f64>,
     speedup_vs_1_thread: Option<f64>,
+    /// Largest share of CPU time stolen by the hypervisor during one of its trials (0-1).
+    steal_max: Option<f64>,
 }
 
 /// The rows of `perf.csv`.
@@ -329,6 +334,7 @@ pub fn perf_rows(report: &PerfReport) -> Vec<PerfCsvRow<'_>> {
                 peak_rss_mib: r.peak_rss_mib,
                 bytes_per_fluid_particle: r.bytes_per_fluid_particle,
                 speedup_vs_1_thread: r.speedup_vs_1_thread,
+                steal_max: r.steal_max,
             }
         })
         .collect()

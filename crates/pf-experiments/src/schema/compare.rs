@@ -251,13 +251,6 @@ impl SceneResult {
             .min_by(|a, b| a.ms_per_step().total_cmp(&b.ms_per_step()))
     }
 
-    /// The table run with the largest recorded steal share, and that share.
-    pub fn most_stolen(&self) -> Option<(&RunResult, f64)> {
-        self.table_runs()
-            .filter_map(|r| Some((r, r.timing.as_ref()?.steal_max?)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-    }
-
     /// The machines the table's runs were timed on (more than one: no winner is declared).
     pub fn machines(&self) -> Vec<&str> {
         super::metadata::distinct(

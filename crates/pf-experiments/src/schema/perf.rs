@@ -63,6 +63,14 @@ pub struct PerfRow {
     /// they compare were timed on different machines.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub machines: Vec<String>,
+    /// The largest share of CPU time the hypervisor stole during one of its trials (0-1;
+    /// none in reports whose cases did not record it).
+    #[serde(
+        default,
+        with = "real::option",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub steal_max: Option<f64>,
 }
 
 /// A case that did not give figures.

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 
 use super::numbers::thousands;
+use super::steal::{most_stolen, stolen_sentence};
 use crate::schema::compare::{CompareReport, Ranking, RunResult, SceneResult};
 
 /// A Table 1 entry: the median over trials of the mean ms per step with its range, bold
@@ -143,15 +144,15 @@ fn trials_text(report: &CompareReport) -> String {
 /// one naming the largest share of CPU time the hypervisor stole during a trial.
 fn machine_lines(s: &mut String, report: &CompareReport) {
     for scene in &report.scenes {
-        if let Some((run, steal)) = scene.most_stolen() {
-            let _ = writeln!(
-                s,
-                "\n{}: the hypervisor stole up to {:.1}% of the machine's CPU time during a trial ({} at tau {:e}; each entry's largest share is `steal_max` in table.csv): a trial timed under steal is slower by about its share.",
-                scene.name,
-                100.0 * steal,
-                run.solver.spec,
-                run.tau
+        let shares = scene
+            .table_runs()
+            .map(|r| (r, r.timing.as_ref().and_then(|t| t.steal_max)));
+        if let Some((run, steal)) = most_stolen(shares) {
+            let which = format!(
+                "{} at tau {:e}; each entry's largest share is `steal_max` in table.csv",
+                run.solver.spec, run.tau
             );
+            let _ = writeln!(s, "\n{}: {}", scene.name, stolen_sentence(steal, &which));
         }
         let machines = scene.machines();
         if machines.len() > 1 {

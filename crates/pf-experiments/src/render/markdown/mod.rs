@@ -7,5 +7,6 @@ pub mod numbers;
 pub mod perf;
 pub mod run;
 pub mod stability;
+pub mod steal;
 pub mod sweep;
 pub mod validation;

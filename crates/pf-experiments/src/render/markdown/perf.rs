@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use super::numbers::fixed;
+use super::steal::{most_stolen, stolen_sentence};
 use crate::schema::perf::PerfReport;
 
 /// The table as Markdown, with the setting and the machine.
@@ -56,6 +57,20 @@ pub fn perf_markdown(report: &PerfReport) -> String {
             opt(r.speedup_vs_1_thread, 2)
         );
     }
+    notes(&mut s, report);
+    s
+}
+
+/// The lines under the table: the largest steal, the machines, the failed cases.
+fn notes(s: &mut String, report: &PerfReport) {
+    let shares = report.rows.iter().map(|r| (r, r.steal_max));
+    if let Some((row, steal)) = most_stolen(shares) {
+        let which = format!(
+            "{}, {} threads; each row's largest share is `steal_max` in perf.csv",
+            row.scene, row.threads
+        );
+        let _ = writeln!(s, "\nTiming: {}", stolen_sentence(steal, &which));
+    }
     let timed_on = crate::schema::metadata::distinct(
         report
             .rows
@@ -77,5 +92,4 @@ pub fn perf_markdown(report: &PerfReport) -> String {
             f.scene, f.threads, f.passes, f.error
         );
     }
-    s
 }

@@ -2,6 +2,7 @@
 
 use std::fmt::Write as _;
 
+use super::steal::{most_stolen, stolen_sentence};
 use crate::schema::sweep::{SweepReport, TuneReport};
 
 /// The sweep's table (Markdown), its best value and the `rho=auto` run.
@@ -20,6 +21,7 @@ pub fn sweep_text(report: &SweepReport) -> String {
             p.status.name()
         );
     }
+    steal_line(&mut s, report);
     s.push('\n');
     match &report.best {
         Some(b) => {
@@ -55,6 +57,27 @@ pub fn sweep_text(report: &SweepReport) -> String {
         );
     }
     s
+}
+
+/// The line naming the largest share of CPU time stolen during one of the sweep's trials.
+fn steal_line(s: &mut String, report: &SweepReport) {
+    let points = report.points.iter().map(|p| (format!("{:.4}", p.value), p));
+    let auto = report.auto.iter().map(|p| ("auto".to_string(), p));
+    let shares = points
+        .chain(auto)
+        .map(|(value, p)| (value, p.timing.as_ref().and_then(|t| t.steal_max)));
+    if let Some((value, steal)) = most_stolen(shares) {
+        let which = format!(
+            "at {} = {value}; each value's largest share is `steal_max` in sweep.csv",
+            report.param
+        );
+        let _ = writeln!(
+            s,
+            "\n{}: {}",
+            report.scene_name,
+            stolen_sentence(steal, &which)
+        );
+    }
 }
 
 /// The tuning search: its start, a table of the evaluations in search order, the choice and what it cost.
