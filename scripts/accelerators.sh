@@ -21,7 +21,7 @@
 # table's stop tolerances (default 1e-3,3e-3,1e-2); WHOLE="0" runs the whole run of the 30k
 # scene alone ("1": the 88k); TIME_STEP=cfl or fixed:0.002 sets both scenes' control.
 # On a 2-core machine (5424caf, 2026-12-19): sweeps 11 min, table 29 min, centered 2 min,
-# params 3 min; whole (2026-12-20): 45 min at 30k, about 3 h at 88k (9-47 min per solver).
+# params 3 min; whole (2026-12-20): 45 min at 30k, 3.0 h at 88k (9-49 min per solver).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # BIN=path runs a binary built before (a copy outside target/, so that later builds do not
