@@ -16,6 +16,9 @@ use crate::output::files::{rename_into_place, temporary_beside, write_atomic};
 /// Size of the PNG and SVG (pixels).
 pub const CHART_SIZE: (u32, u32) = (960, 600);
 
+/// Points above which a series is dense: a line without markers, one pixel wide.
+const DENSE_SERIES: usize = 40;
+
 /// One named series of `(x, y)` points, drawn as a line with markers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series {
@@ -258,11 +261,19 @@ where
             .iter()
             .map(|&(lo, hi, y)| PathElement::new(vec![(lo, y), (hi, y)], c.stroke_width(2)));
         ctx.draw_series(bars).map_err(drawing_error)?;
+        let dense = s.points.len() > DENSE_SERIES;
         if s.line {
-            ctx.draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
-                .map_err(drawing_error)?;
+            // A thick polyline is stroked with miter joins, whose spikes at the sharp turns
+            // of a dense zigzag reach far outside the chart (plotters issue #549): dense
+            // lines are drawn one pixel wide, which has no joins.
+            let width = if dense { 1 } else { 2 };
+            ctx.draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                c.stroke_width(width),
+            ))
+            .map_err(drawing_error)?;
         }
-        let markers = if s.line && s.points.len() > 40 {
+        let markers = if s.line && dense {
             Vec::new()
         } else {
             s.points.clone()
@@ -444,5 +455,52 @@ mod tests {
         assert_eq!(&png_bytes[1..4], b"PNG");
         let text = std::fs::read_to_string(svg).unwrap();
         assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    }
+
+    /// A dense zigzag (a whole run's outer iterations per step, 0 and 100 in turn) stays
+    /// inside the chart: no pixel of its colour above the plotting area, where the title is.
+    #[test]
+    fn a_dense_zigzag_line_stays_inside_the_chart() {
+        let points = (0..2000)
+            .map(|i| (i as f64 * 1e-3, if i % 2 == 0 { 1.0 } else { 100.0 }))
+            .collect();
+        let series = vec![Series {
+            name: String::new(),
+            points,
+            line: true,
+            x_bars: Vec::new(),
+        }];
+        let chart = Chart {
+            stem: "zigzag".into(),
+            title: String::new(),
+            x_label: "t (s)".into(),
+            y_label: "outer iterations".into(),
+            body: Body::Series {
+                series,
+                x_log: false,
+                y_log: false,
+                mark: None,
+            },
+        };
+        let (w, h) = CHART_SIZE;
+        let mut pixels = vec![255u8; (w * h * 3) as usize];
+        {
+            register_font();
+            let area = BitMapBackend::with_buffer(&mut pixels, CHART_SIZE).into_drawing_area();
+            draw_chart(&area, &chart).unwrap();
+            area.present().unwrap();
+        }
+        let RGBColor(r, g, b) = colour(0);
+        let row_has_line = |y: u32| {
+            (0..w).any(|x| {
+                let i = ((y * w + x) * 3) as usize;
+                pixels[i..i + 3] == [r, g, b]
+            })
+        };
+        // The plotting area starts below the caption and margin; the padded y range puts
+        // 100 a few pixels below its top, so the top 16 rows hold no part of the line.
+        let above: Vec<u32> = (0..16).filter(|&y| row_has_line(y)).collect();
+        assert!(above.is_empty(), "the line reaches rows {above:?}");
+        assert!((16..h).any(row_has_line), "the line is drawn");
     }
 }
