@@ -99,7 +99,7 @@ fn table_row<'a>(
         ms_per_step_max: spread.map_or(run.ms_per_step(), |s| s.max),
         ms_per_step_ci_low: lo,
         ms_per_step_ci_high: hi,
-        steal_max: run.timing.as_ref().and_then(|t| t.steal_max),
+        steal_max: run.steal_max(),
         mean_ms_per_step: f.mean_ms_per_step,
         median_ms_per_step: f.median_ms_per_step,
         mean_neighbour_ms: f.mean_neighbour_ms,
@@ -177,7 +177,7 @@ fn sweep_row<'a>(param: &'a str, value: String, p: &'a SweepPoint) -> SweepRow<'
         restarts_total: f.restarts,
         density_error_mean: f.density_error_mean,
         density_error_max: f.density_error_max,
-        steal_max: p.timing.as_ref().and_then(|t| t.steal_max),
+        steal_max: p.steal_max(),
     }
 }
 

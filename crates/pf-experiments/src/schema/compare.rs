@@ -183,6 +183,11 @@ impl RunResult {
             .map_or(self.figures.mean_ms_per_step, |t| t.mean_ms_per_step.median)
     }
 
+    /// The largest share of CPU time stolen during one of its trials (none where unrecorded).
+    pub fn steal_max(&self) -> Option<f64> {
+        self.timing.as_ref().and_then(|t| t.steal_max)
+    }
+
     /// The interval the ranking compares: the bootstrap 95% interval of that median (the
     /// one value in version 0 reports).
     pub fn ms_interval(&self) -> (f64, f64) {

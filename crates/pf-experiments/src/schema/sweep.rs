@@ -35,6 +35,11 @@ impl SweepPoint {
             .as_ref()
             .map_or(self.figures.mean_ms_per_step, |t| t.mean_ms_per_step.median)
     }
+
+    /// The largest share of CPU time stolen during one of its trials (none where unrecorded).
+    pub fn steal_max(&self) -> Option<f64> {
+        self.timing.as_ref().and_then(|t| t.steal_max)
+    }
 }
 
 /// The best value of a sweep.

@@ -144,9 +144,7 @@ fn trials_text(report: &CompareReport) -> String {
 /// one naming the largest share of CPU time the hypervisor stole during a trial.
 fn machine_lines(s: &mut String, report: &CompareReport) {
     for scene in &report.scenes {
-        let shares = scene
-            .table_runs()
-            .map(|r| (r, r.timing.as_ref().and_then(|t| t.steal_max)));
+        let shares = scene.table_runs().map(|r| (r, r.steal_max()));
         if let Some((run, steal)) = most_stolen(shares) {
             let which = format!(
                 "{} at tau {:e}; each entry's largest share is `steal_max` in table.csv",

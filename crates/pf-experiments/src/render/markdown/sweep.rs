@@ -63,9 +63,7 @@ pub fn sweep_text(report: &SweepReport) -> String {
 fn steal_line(s: &mut String, report: &SweepReport) {
     let points = report.points.iter().map(|p| (format!("{:.4}", p.value), p));
     let auto = report.auto.iter().map(|p| ("auto".to_string(), p));
-    let shares = points
-        .chain(auto)
-        .map(|(value, p)| (value, p.timing.as_ref().and_then(|t| t.steal_max)));
+    let shares = points.chain(auto).map(|(value, p)| (value, p.steal_max()));
     if let Some((value, steal)) = most_stolen(shares) {
         let which = format!(
             "at {} = {value}; each value's largest share is `steal_max` in sweep.csv",
