@@ -6,8 +6,8 @@
 # reference run per scene (the exact diagonal solve at tau = 1e-5), 2 threads. Writes
 # results/table1/ (table.md, table.csv, table.json, plan.json, cases/, plots). SCENES="..."
 # runs a subset, OUT=DIR writes elsewhere, REPEAT=N (or one count per scene) sets the trials.
-# On a 2-core machine (533db13, the AMD EPYC VM, 2026-12-21): 30k 6 minutes, 88k 10-28 (the
-# longer in a slowed sitting), 128k 18 and 298k 21 with one trial.
+# On a 2-core machine (533db13, the AMD EPYC VM, 2026-12-21): 30k 6 minutes, 88k 10 and
+# 128k 11 (30 and 24 in a slowed sitting), 298k 21 with one trial.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/pfbench.sh
