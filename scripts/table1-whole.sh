@@ -3,7 +3,8 @@
 # paper's six solvers at tau = 1e-3, under both time-step controls: a fixed 2 ms step and
 # the CFL step (the paper's setting), one trial each, 2 threads, phases of 0.25 s. Writes
 # results/table1_whole/<scene>/fixed_2ms/ and results/table1_whole/<scene>/cfl/, and (with the
-# 30k fixed step) `cg-1` with the speed-gain bound in results/table1_whole/dam_break_30k/fixed_2ms_speed_gain/.
+# 30k fixed step) pictures of the `jacobi-1` run in results/table1_whole/dam_break_30k/fixed_2ms/pictures/
+# and `cg-1` with the speed-gain bound in results/table1_whole/dam_break_30k/fixed_2ms_speed_gain/.
 # SCENES="..." runs a subset, CONTROLS="cfl" one control; BIN=... uses a built binary
 # (copy it out of target/ first, so that a build cannot change it during the hours of a
 # run); --resume keeps the cases the same build already completed, so a run cut off by
@@ -33,6 +34,22 @@ for s in $scenes; do
     whole "$s" "$control" "${OUT:-results/table1_whole}/$s/$(control_dir "$control")"
   done
 done
+# Pictures of the 30k fixed-step flow: `jacobi-1` again alone with frames every 0.5 s (the
+# same run as the table's: 2 threads, results bitwise equal to the compare case), an iso
+# view at 0, 0.5, 1, 1.5 and 2 s, into <that run's directory>/pictures/.
+if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]]; then
+  pics=${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms/pictures
+  run=results/runs/table1-whole-pictures/jacobi-1
+  mkdir -p "$pics"
+  single run bench-scenes/dam_break_30k.json --solver jacobi-1 --steps 1000 --threads 2 \
+    --frames 250 --out "$run" --force --quiet
+  "$bin" snapshot bench-scenes/dam_break_30k.json --view iso --out "$pics/jacobi-1-0s-iso.png"
+  for f in "250 0.5s" "500 1s" "750 1.5s" "1000 2s"; do
+    set -- $f
+    "$bin" snapshot "$run" --frame "$1" --view iso --out "$pics/jacobi-1-$2-iso.png"
+  done
+  cp "$run/summary.json" "$pics/jacobi-1-summary.json"
+fi
 # `cg-1`, which diverges in the 30k run under the fixed 2 ms step, once more with the
 # speed-gain bound (README, "With the speed-gain bound"), when that run is among these.
 if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]]; then
