@@ -34,9 +34,12 @@ for s in $scenes; do
     whole "$s" "$control" "${OUT:-results/table1_whole}/$s/$(control_dir "$control")"
   done
 done
-# Pictures of the 30k fixed-step flow: `jacobi-1` again alone with frames every 0.5 s (the
-# same run as the table's: 2 threads, results bitwise equal to the compare case), an iso
-# view at 0, 0.5, 1, 1.5 and 2 s, into <that run's directory>/pictures/.
+# With the 30k run under the fixed 2 ms step among these, two more runs of it:
+# - pictures of the flow: `jacobi-1` again alone with frames every 0.5 s (the same run as the
+#   table's: 2 threads, results bitwise equal to the compare case), an iso view at 0, 0.5, 1,
+#   1.5 and 2 s, into <that run's directory>/pictures/ (run again on every call: 16 min at 533db13 on the AMD VM);
+# - `cg-1`, which diverges there, once more with the speed-gain bound (README, "With the
+#   speed-gain bound").
 if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]]; then
   pics=${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms/pictures
   run=results/runs/table1-whole-pictures/jacobi-1
@@ -49,10 +52,6 @@ if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]
     "$bin" snapshot "$run" --frame "$1" --view iso --out "$pics/jacobi-1-$2-iso.png"
   done
   cp "$run/summary.json" "$pics/jacobi-1-summary.json"
-fi
-# `cg-1`, which diverges in the 30k run under the fixed 2 ms step, once more with the
-# speed-gain bound (README, "With the speed-gain bound"), when that run is among these.
-if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]]; then
   whole dam_break_30k fixed:0.002 "${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms_speed_gain" \
     --solvers cg-1 --max-speed-gain 0.05
 fi
