@@ -18,8 +18,9 @@
 # to `table` and `whole` (default: read from the sweeps' sweep.json). STOP_ON=residual runs
 # `table`, `whole` and `centered` under the residual stop measure (docs/design.md §5.1) into
 # results/accelerators/residual/ (default: the paper's increment). TAUS=list sets the
-# table's stop tolerances (default 1e-3,3e-3,1e-2); WHOLE="0" runs the whole run of the 30k
-# scene alone ("1": the 88k); TIME_STEP=cfl or fixed:0.002 sets both scenes' control.
+# table's stop tolerances (default 1e-3,3e-3,1e-2); SCENES="..." the table's scenes (default
+# the four); WHOLE="0" runs the whole run of the 30k scene alone ("1": the 88k);
+# TIME_STEP=cfl or fixed:0.002 sets both scenes' control.
 # On a 2-core machine (5424caf, 2026-12-19): sweeps 11 min, table 29 min, centered 2 min,
 # params 3 min; whole (2026-12-20): 45 min at 30k, 3.0 h at 88k (9-49 min per solver).
 set -euo pipefail
@@ -48,6 +49,7 @@ for stage in $stages; do
     best=(${BEST:-$(for s in "${scenes[@]}"; do best_of "$s"; done)})
     for i in "${!scenes[@]}"; do
       s=${scenes[$i]}
+      [[ " ${SCENES:-${scenes[*]}} " == *" $s "* ]] || continue
       experiment compare "bench-scenes/$s.json" --solvers "$(solvers_for "${best[$i]}")" \
         --tau "${TAUS:-1e-3,3e-3,1e-2}" --steps 80 --time-step fixed:0.002 --repeat "$([ "$i" -lt 2 ] && echo 3 || echo 1)" \
         --threads 2 --stop-on "$stop_on" --out "$runs/table/$s" --resume --quiet

@@ -16,8 +16,9 @@
 # $REPRODUCE_STATE (default target/reproduce-all/), and the same command again, with the
 # same BIN, skips the marked parts; the whole runs also keep the cases this build completed
 # (`--resume`). So a reproduction cut off (the end of a session, a reboot) goes on where it
-# stopped. RESTART=1 forgets the marks of this binary first. The accelerators stage is five
-# parts (sweeps, table, centered, params, trace), `whole` two (table1, accelerators).
+# stopped. RESTART=1 forgets the marks of this binary first. The accelerators stage is six
+# parts (sweeps, table, centered, params, trace, residual: the 30k table under the residual
+# stop measure), `whole` two (table1, accelerators).
 # On a 2-core machine, without `whole`: about 8 hours.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,7 +37,7 @@ marks=${REPRODUCE_STATE:-target/reproduce-all}/$(sha256sum "$bin" | cut -c1-16)
 parts_of() {
   case $1 in
   accelerators) echo accelerators.sweeps accelerators.table accelerators.centered \
-    accelerators.params accelerators.trace ;;
+    accelerators.params accelerators.trace accelerators.residual ;;
   whole) echo whole.table1 whole.accelerators ;;
   *) echo "$1" ;;
   esac
@@ -71,6 +72,8 @@ run_part() {
       --solvers jacobi-1,chebyshev:rho=0.83,chebyshev:rho=adaptive --iterations 100 \
       --reference-iterations 300 --threads 2 --out results/accelerators/trace_88k_step75 \
       --force --quiet ;;
+  accelerators.residual)
+    STOP_ON=residual STAGE=table SCENES=dam_break_30k TAUS=1e-3 scripts/accelerators.sh ;;
   perf) scripts/perf.sh ;;
   whole.table1) scripts/table1-whole.sh ;;
   whole.accelerators) STAGE=whole scripts/accelerators.sh ;;
