@@ -16,13 +16,14 @@
 # step it ended 970 of its 1000 steps at K_max and took 29 min), so a deviation measures
 # the flow's sensitivity, not a solver's error. The physical artifacts (an early end, a
 # blow-up, escapes, the density error) still count. On a 2-core machine: hours; at 30k
-# with the fixed 2 ms step the six solvers took 65 min in all (commit 602fb8b), 88k is
-# about 3 times that.
+# the six solvers took 54 min with the fixed 2 ms step and 50 min with the CFL step (533db13,
+# AMD EPYC VM); at 88k 4.6 h and 5.1 h of steps (be25754).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/pfbench.sh
 scenes=${SCENES:-dam_break_30k dam_break_88k}
 controls=${CONTROLS:-fixed:0.002 cfl}
+out=${OUT:-results/table1_whole}
 # One whole run: scene $1, time-step control $2, into $3; further arguments go to compare.
 whole() {
   experiment compare "bench-scenes/$1.json" --duration 2 --time-step "$2" \
@@ -31,7 +32,7 @@ whole() {
 }
 for s in $scenes; do
   for control in $controls; do
-    whole "$s" "$control" "${OUT:-results/table1_whole}/$s/$(control_dir "$control")"
+    whole "$s" "$control" "$out/$s/$(control_dir "$control")"
   done
 done
 # With the 30k run under the fixed 2 ms step among these, two more runs of it:
@@ -41,7 +42,7 @@ done
 # - `cg-1`, which diverges there, once more with the speed-gain bound (README, "With the
 #   speed-gain bound").
 if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]]; then
-  pics=${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms/pictures
+  pics=$out/dam_break_30k/fixed_2ms/pictures
   run=results/runs/table1-whole-pictures/jacobi-1
   mkdir -p "$pics"
   single run bench-scenes/dam_break_30k.json --solver jacobi-1 --steps 1000 --threads 2 \
@@ -52,6 +53,6 @@ if [[ " $scenes " == *" dam_break_30k "* && " $controls " == *" fixed:0.002 "* ]
     "$bin" snapshot "$run" --frame "$1" --view iso --out "$pics/jacobi-1-$2-iso.png"
   done
   cp "$run/summary.json" "$pics/jacobi-1-summary.json"
-  whole dam_break_30k fixed:0.002 "${OUT:-results/table1_whole}/dam_break_30k/fixed_2ms_speed_gain" \
+  whole dam_break_30k fixed:0.002 "$out/dam_break_30k/fixed_2ms_speed_gain" \
     --solvers cg-1 --max-speed-gain 0.05
 fi
