@@ -16,7 +16,7 @@ fn print_entries<'a>(title: &str, entries: impl Iterator<Item = &'a Entry>) {
 }
 
 /// Prints every backend and accelerator of `registry`.
-pub fn print(registry: &Registry) {
+pub(crate) fn print(registry: &Registry) {
     println!("Solver spec: backend[:key=value,...][+accelerator[:key=value,...]]\n");
     print_entries(
         "Backends (the global step of each outer iteration):",

@@ -2,19 +2,22 @@
 //! §7). Data flows one way:
 //!
 //! ```text
-//! experiment args --experiments--> Plan { cases } (schema::plan)
-//!   --execute::runner (here, a child process, another machine)--> case results (schema::case)
-//!   --experiments' collectors--> Report (schema) --render--> Markdown, CSV, JSON, charts
+//! experiment options --Experiment::plan--> Plan { cases } (pf-schema)
+//!   --execute::runner (here, a child process, another machine)--> case results (pf-schema)
+//!   --Experiment::collect--> Report (pf-schema) --pf-report--> Markdown, CSV, JSON, charts
 //! ```
 //!
-//! `schema` depends on nothing else here; `output` on nothing but the schema; `execute` on
-//! both; `render` on `schema` and `output` only; `media` (frames, pictures) on `execute`'s
-//! observer and `render`'s font; `experiments` on all of them. The `pfbench` binary parses
-//! arguments, prints and chooses exit codes.
+//! An experiment is one type implementing [`Experiment`], listed in [`Experiments`];
+//! [`conduct`] drives every one of them the same way. `execute` runs cases and knows no
+//! experiment.
 
+pub mod commands;
+pub mod conduct;
 pub mod execute;
+pub mod experiment;
 pub mod experiments;
-pub mod media;
-pub mod output;
-pub mod render;
-pub mod schema;
+pub mod list;
+
+pub use conduct::{AnyExperiment, Conducted, Env, Mode};
+pub use experiment::{Context, Experiment, Planned};
+pub use list::Experiments;

@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use pf_experiments::render::replot::replot;
+use pf_experiments::Experiments;
+use pf_experiments::commands::plot;
 
 const REPORTS: [&str; 5] = [
     "table.json",
@@ -47,7 +48,8 @@ fn every_committed_result_directory_redraws_from_its_json() {
                 std::fs::copy(dir.join(report), copy.path().join(report)).unwrap();
             }
         }
-        let written = replot(copy.path()).unwrap_or_else(|e| panic!("{}: {e:#}", dir.display()));
+        let written = plot(&Experiments::builtin(), copy.path())
+            .unwrap_or_else(|e| panic!("{}: {e:#}", dir.display()));
         assert!(!written.is_empty(), "{}: no charts", dir.display());
         for file in written {
             let bytes = std::fs::metadata(&file).unwrap().len();

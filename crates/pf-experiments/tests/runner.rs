@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use pf_experiments::execute::runner::{Runner, case_dir};
-use pf_experiments::schema::plan::{Case, Plan, SceneSource};
-use pf_experiments::schema::read::read;
-use pf_experiments::schema::status::RunStatus;
+use pf_schema::plan::{Case, Plan, SceneSource};
+use pf_schema::read::read;
+use pf_schema::status::RunStatus;
 use pf_solvers::Registry;
 
 fn scene() -> SceneSource {
@@ -113,7 +113,10 @@ fn a_case_made_by_another_build_is_rerun() {
     let results = runner(dir.path()).run(&plan(3)).unwrap();
     let rerun: serde_json::Value =
         serde_json::from_slice(&summary_bytes(dir.path(), "ok")).unwrap();
-    assert_eq!(rerun["metadata"]["commit"], env!("PFBENCH_GIT_COMMIT"));
+    assert_eq!(
+        rerun["metadata"]["commit"],
+        pf_schema::metadata::Metadata::collect(1).commit
+    );
     assert_eq!(results.get("ok").unwrap().status, RunStatus::Completed);
     // Only that case: the others are this build's.
     assert_eq!(summary_bytes(dir.path(), "after"), after);
@@ -125,7 +128,10 @@ fn a_case_made_by_another_build_is_rerun() {
     runner(dir.path()).run(&plan(3)).unwrap();
     let rerun: serde_json::Value =
         serde_json::from_slice(&summary_bytes(dir.path(), "ok")).unwrap();
-    assert_eq!(rerun["metadata"]["rustflags"], env!("PFBENCH_RUSTFLAGS"));
+    assert_eq!(
+        rerun["metadata"]["rustflags"],
+        pf_schema::metadata::Metadata::collect(1).rustflags
+    );
 }
 
 #[test]

@@ -16,15 +16,15 @@ use super::progress::step_bar;
 use super::scene;
 use super::simulate::{Outcome, simulate};
 use super::solver::build_solver;
-use crate::output::files::{read_positions, write_positions};
-use crate::output::steps_csv::StepsCsv;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::case::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
-use crate::schema::figures::RunFigures;
-use crate::schema::metadata::{MachineState, Metadata, peak_rss_mib};
-use crate::schema::plan::{Case, Stop, Task};
-use crate::schema::status::RunStatus;
-use crate::schema::steps::StepRow;
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::case::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
+use pf_schema::figures::RunFigures;
+use pf_schema::metadata::{MachineState, Metadata, peak_rss_mib};
+use pf_schema::output::files::{read_positions, write_positions};
+use pf_schema::output::steps_csv::StepsCsv;
+use pf_schema::plan::{Case, Stop, Task};
+use pf_schema::status::RunStatus;
+use pf_schema::steps::StepRow;
 
 /// The file of a `Simulate` case's final positions, by particle id.
 pub const FINAL_POSITIONS: &str = "final_positions.bin";

@@ -9,8 +9,8 @@ use pf_core::gauge::Gauge;
 use pf_core::{CubicSpline, StepRecord, Stepper};
 
 use super::observer::Observer;
-use crate::output::gauges_csv::{GAUGES_CSV, GaugesCsv};
-use crate::schema::plan::GaugeSpec;
+use pf_schema::output::gauges_csv::{GAUGES_CSV, GaugesCsv};
+use pf_schema::plan::GaugeSpec;
 
 /// Reads the gauges after each step, then hands the step to `inner`.
 pub struct GaugeLog<'a> {

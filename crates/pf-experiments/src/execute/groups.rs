@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::schema::plan::{Case, Plan, Stop};
+use pf_schema::plan::{Case, Plan, Stop};
 
 /// One group: indices into the plan's cases, in plan order.
 pub type Group = Vec<usize>;
@@ -77,7 +77,7 @@ pub fn groups(plan: &Plan) -> Vec<Group> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::schema::plan::SceneSource;
+    use pf_schema::plan::SceneSource;
 
     fn case(id: &str, solver: &str, tau: f64, repeat: usize) -> Case {
         Case::simulate(id.into(), id.into(), SceneSource::Builtin, solver, 5, 1)

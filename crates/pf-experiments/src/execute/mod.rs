@@ -8,6 +8,7 @@ pub mod interrupt;
 pub mod observer;
 pub mod pause;
 pub mod progress;
+pub mod recorder;
 pub mod runner;
 pub mod scene;
 pub mod simulate;

@@ -17,12 +17,12 @@ use pf_solvers::Registry;
 use super::case::{Env, execute, failed_summary};
 use super::interrupt::interrupted;
 use super::observer::NoObserver;
-use crate::output::files::write_json;
-use crate::output::inputs::copy_inputs;
-use crate::schema::case::CaseSummary;
-use crate::schema::plan::{Case, Plan, PlanOrigin, SceneSource};
-use crate::schema::read::read;
-use crate::schema::status::RunStatus;
+use pf_schema::case::CaseSummary;
+use pf_schema::output::files::write_json;
+use pf_schema::output::inputs::copy_inputs;
+use pf_schema::plan::{Case, Plan, PlanOrigin, SceneSource};
+use pf_schema::read::read;
+use pf_schema::status::RunStatus;
 
 /// The file that marks a case complete.
 pub const SUMMARY: &str = "summary.json";
@@ -69,26 +69,13 @@ impl Results {
 }
 
 /// What the runner does with the plans it is given.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum RunMode {
     /// Runs every case not yet complete (the single-machine commands).
     #[default]
     Run,
-    /// Writes `plan.json` with this origin and copies the inputs; runs nothing and ends the
-    /// experiment with [`PlanWritten`] (`pfbench plan`).
-    Plan(Box<PlanOrigin>),
     /// Runs nothing: every case must be complete (`pfbench collect`).
     Collect,
-}
-
-/// The error that ends an experiment run by `pfbench plan` once its plan is written.
-#[derive(Debug, thiserror::Error)]
-#[error("planned {cases} cases in {dir}")]
-pub struct PlanWritten {
-    /// The experiment directory.
-    pub dir: PathBuf,
-    /// Cases planned.
-    pub cases: usize,
 }
 
 /// How a case the runner took up ended.
@@ -156,7 +143,6 @@ pub struct Runner {
     pools: BTreeMap<usize, rayon::ThreadPool>,
     planned: Option<Plan>,
     mode: RunMode,
-    inputs: Vec<PathBuf>,
 }
 
 impl Runner {
@@ -177,7 +163,6 @@ impl Runner {
             pools: BTreeMap::new(),
             planned: None,
             mode: RunMode::Run,
-            inputs: Vec::new(),
         }
     }
 
@@ -186,38 +171,28 @@ impl Runner {
         Self { mode, ..self }
     }
 
-    /// Names a file besides the scenes that the experiment reads (e.g. a measured record), so
-    /// that a planned experiment copies it too.
-    pub fn add_input(&mut self, file: &Path) {
-        self.inputs.push(file.to_path_buf());
-    }
-
-    /// Runs every case of `plan` not yet complete; `plan.json` lists every case planned in
-    /// this directory so far (a sequential search plans round after round).
+    /// Runs every case of `plan` not yet complete (in collect mode: reads them, every one
+    /// complete); `plan.json` lists every case planned in this directory so far (a
+    /// sequential search plans round after round).
     pub fn run(&mut self, plan: &Plan) -> Result<Results> {
-        match self.mode.clone() {
+        match self.mode {
             RunMode::Run => {
                 self.record_plan(plan, None)?;
                 self.run_cases(&plan.cases)
-            }
-            RunMode::Plan(origin) => {
-                let inputs = self.plan_inputs(plan)?;
-                let inputs = copy_inputs(&self.dir, &inputs)?;
-                self.record_plan(plan, Some(PlanOrigin { inputs, ..*origin }))?;
-                Err(PlanWritten {
-                    dir: self.dir.clone(),
-                    cases: plan.cases.len(),
-                }
-                .into())
             }
             RunMode::Collect => self.collected(plan),
         }
     }
 
-    /// The files a planned experiment reads: its cases' scene files, their OBJ meshes and the
-    /// inputs named with [`Runner::add_input`].
-    fn plan_inputs(&self, plan: &Plan) -> Result<Vec<PathBuf>> {
-        let mut files = self.inputs.clone();
+    /// Writes `plan` to `plan.json` with `origin`, and copies its inputs (its cases' scene
+    /// files, their OBJ meshes and `inputs`) into `DIR/inputs/`; runs nothing (`pfbench plan`).
+    pub fn write_plan(
+        &mut self,
+        plan: &Plan,
+        inputs: &[PathBuf],
+        origin: PlanOrigin,
+    ) -> Result<()> {
+        let mut files = inputs.to_vec();
         for case in &plan.cases {
             if let SceneSource::File(path) = &case.scene {
                 let scene = pf_scenes::load(path)?;
@@ -225,7 +200,8 @@ impl Runner {
                 files.extend(pf_scenes::world::mesh_files(&scene));
             }
         }
-        Ok(files)
+        let inputs = copy_inputs(&self.dir, &files)?;
+        self.record_plan(plan, Some(PlanOrigin { inputs, ..origin }))
     }
 
     /// The summaries of `plan`'s cases, every one of which must be complete.

@@ -4,7 +4,7 @@
 use anyhow::Result;
 use pf_scenes::Scene;
 
-use crate::schema::plan::SceneSource;
+use pf_schema::plan::SceneSource;
 
 /// The scene used when none is given (about 5,000 fluid particles).
 pub const DEFAULT_SCENE: &str = include_str!("../../../../bench-scenes/dam_break_small.json");

@@ -7,7 +7,7 @@ use pf_core::{Solver, StepRecord, StepStatus, Stepper};
 
 use super::interrupt::interrupted;
 use super::pause::wait_while_paused;
-use crate::schema::status::RunStatus;
+use pf_schema::status::RunStatus;
 
 /// Why a diverged step ended the run.
 fn divergence_message(r: &StepRecord) -> String {

@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use pf_core::Solver;
 use pf_solvers::Registry;
 
-use crate::schema::case::SolverInfo;
+use pf_schema::case::SolverInfo;
 
 /// Parses and builds `spec` from `registry`, keeping its resolved parameters for the
 /// reports.

@@ -12,10 +12,10 @@ use pf_solvers::Registry;
 
 use super::groups::{Group, groups};
 use super::runner::{Results, Runner, abbreviated, complete};
-use crate::output::inputs::INPUTS;
-use crate::schema::metadata::Metadata;
-use crate::schema::plan::{Case, Plan};
-use crate::schema::read::read;
+use pf_schema::metadata::Metadata;
+use pf_schema::output::inputs::INPUTS;
+use pf_schema::plan::{Case, Plan};
+use pf_schema::read::read;
 
 /// Which cases of the plan to run.
 #[derive(Clone, Debug, Default)]
@@ -144,18 +144,17 @@ pub fn missing(dir: &Path, plan: &Plan, selection: &Selection) -> Result<Vec<Str
 }
 
 /// Runs the cases of `selection` not yet complete in experiment directory `dir` (the working
-/// directory already [`working_directory`]); isolated cases run in a child `child_exe work DIR
-/// --case ID`.
+/// directory already [`working_directory`]), their solvers from `registry`; isolated cases
+/// run in a child `child_exe work DIR --case ID`.
 pub fn work(
     dir: &Path,
     plan: &Plan,
     selection: &Selection,
     quiet: bool,
-    child_exe: Option<PathBuf>,
+    (registry, child_exe): (Arc<Registry>, Option<PathBuf>),
 ) -> Result<WorkDone> {
     let cases = selected(plan, selection)?;
     let missing = incomplete(dir, &cases);
-    let registry = Arc::new(Registry::builtin());
     let results = match &selection.case {
         Some(_) => {
             let mut runner = Runner::new(dir, quiet, None, registry);

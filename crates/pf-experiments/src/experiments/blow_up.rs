@@ -5,7 +5,7 @@
 use pf_core::Vec3;
 use pf_scenes::Scene;
 
-use crate::schema::steps::StepRow;
+use pf_schema::steps::StepRow;
 
 /// How many times the characteristic speed a blow-up is.
 pub const BLOW_UP_FACTOR: f64 = 10.0;

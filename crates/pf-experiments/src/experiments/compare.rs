@@ -3,8 +3,8 @@
 //! collector applies the artifact test of docs/design.md §5 and builds the report that
 //! `render` turns into the paper's Table 1, CSV/JSON and plots.
 
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Result, bail};
 use pf_core::Vec3;
@@ -13,90 +13,76 @@ use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeSt
 use pf_solvers::Registry;
 
 use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed, first_blow_up};
-use super::defaults::{PAPER_SOLVERS, reference_solver};
-use super::options::{
-    BoundArgs, OutputArgs, Repeats, Taus, at_least_one, parse_formulation, parse_relaxation,
-    parse_repeats, parse_seconds, parse_stop_measure, parse_taus, parse_time_step, split_specs,
-};
+use super::defaults::reference_solver;
+use super::diff::{Keyed, Sides, match_rows};
+use super::options::{BoundOptions, OutputOptions, Repeats, Taus, split_specs};
 use super::phases::phases;
-use super::setup::Setup;
 use super::stats::{machines, spread_of, steal_max};
 use crate::execute::case::FINAL_POSITIONS;
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
-use crate::output::dir::path_safe;
-use crate::output::files::read_positions;
-use crate::output::steps_csv::read_steps;
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::case::CaseSummary;
-use crate::schema::compare::{
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::chart::Chart;
+use pf_report::{charts, csv_rows, markdown};
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::case::CaseSummary;
+use pf_schema::compare::{
     BlowUp, Bounds, CompareReport, ReferenceConvergence, RunResult, SceneResult, StepSeries, Timing,
 };
-use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource, Stop, Task};
-use crate::schema::status::RunStatus;
-use crate::schema::steps::StepRow;
+use pf_schema::diff::{DiffReport, DiffSide};
+use pf_schema::metadata::Metadata;
+use pf_schema::output::dir::path_safe;
+use pf_schema::output::files::read_positions;
+use pf_schema::output::files::write_csv;
+use pf_schema::output::steps_csv::read_steps;
+use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource, Stop, Task};
+use pf_schema::status::RunStatus;
+use pf_schema::steps::StepRow;
 
 /// Options of `pfbench compare`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct CompareArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CompareOptions {
     /// Scene files (JSON); without any, the built-in small dam break.
     pub scenes: Vec<PathBuf>,
     /// Solver specs, comma-separated (a `key=value` after a comma continues the spec before it).
-    #[arg(long, default_value = PAPER_SOLVERS)]
     pub solvers: String,
     /// Time steps per run.
-    #[arg(long, default_value_t = 80, value_parser = at_least_one, conflicts_with = "duration")]
     pub steps: usize,
     /// Simulated time per run instead of a step count (s): a whole run.
-    #[arg(long, value_parser = parse_seconds)]
     pub duration: Option<f64>,
     /// Trials per (scene, solver, tau), interleaved (ABCABC): the table gives their median
     /// and spread. One count for every scene, or one per scene in order (`3,3,1,1`).
-    #[arg(long, default_value = "3", value_parser = parse_repeats)]
     pub repeat: Repeats,
     /// Override every scene's time-step control: `cfl` or `fixed:H` (s).
-    #[arg(long, value_parser = parse_time_step)]
     pub time_step: Option<TimeStepSpec>,
     /// Override every scene's local-projection relaxation (`none` or `neighbor_count`).
-    #[arg(long, value_parser = parse_relaxation)]
     pub relaxation: Option<RelaxationSpec>,
     /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain
     /// map's fixed-point residual; the same bound for every accelerator).
-    #[arg(long, value_parser = parse_stop_measure)]
     pub stop_on: Option<StopMeasureSpec>,
     /// The correction and speed-gain bounds (off by default, the paper's method).
-    #[command(flatten)]
-    pub bounds: BoundArgs,
+    pub bounds: BoundOptions,
     /// Width of the windows of simulated time the phase table cuts each run into (s).
-    #[arg(long, default_value_t = 0.25, value_parser = parse_seconds)]
     pub phase_window: f64,
     /// Steps left out of the timing figures.
-    #[arg(long, default_value_t = 2)]
     pub warmup: usize,
     /// Stop tolerances tau (comma-separated); the table uses the first. Default: the scene's
     /// tau, then 3 and 10 times it (the default relaxation stalls near 5e-4 d, so nothing
     /// below the scene's tau by default).
-    #[arg(long, value_parser = parse_taus)]
     pub tau: Option<Taus>,
     /// The reference solver (run at the smallest tau / 100); default: `diagonal` for
     /// selection, `ldlt` for centered; `none`: no reference run, so no deviation is measured
     /// (for whole runs, where every trajectory separates from every other).
-    #[arg(long)]
     pub reference: Option<String>,
     /// Override every scene's formulation (`selection` or `centered`).
-    #[arg(long, value_parser = parse_formulation)]
     pub formulation: Option<FormulationSpec>,
     /// Artifact bound: the largest mean density error of any step (fraction of rho0).
-    #[arg(long, default_value_t = 0.01)]
     pub max_density_error: f64,
     /// Artifact bound: the mean final distance of the particles from the reference run's (d).
-    #[arg(long, default_value_t = 0.1)]
     pub max_deviation: f64,
     /// Threads, output directory, --force, --resume, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
+    pub output: OutputOptions,
 }
 
 /// A scene of the comparison, loaded.
@@ -111,17 +97,7 @@ struct ComparedScene {
     repeat: usize,
 }
 
-/// What `compare` did: the report and where it went.
-pub struct CompareOutcome {
-    /// The report.
-    pub report: CompareReport,
-    /// The result directory.
-    pub dir: PathBuf,
-    /// Files written besides `cases/`.
-    pub files: usize,
-}
-
-fn load_scenes(args: &CompareArgs) -> Result<Vec<ComparedScene>> {
+fn load_scenes(args: &CompareOptions) -> Result<Vec<ComparedScene>> {
     let sources: Vec<SceneSource> = match args.scenes.is_empty() {
         true => vec![SceneSource::Builtin],
         false => args.scenes.iter().cloned().map(SceneSource::File).collect(),
@@ -164,7 +140,7 @@ fn load_scenes(args: &CompareArgs) -> Result<Vec<ComparedScene>> {
 }
 
 /// What every case changes in its scene.
-fn overrides(args: &CompareArgs) -> SceneOverrides {
+fn overrides(args: &CompareOptions) -> SceneOverrides {
     SceneOverrides {
         formulation: args.formulation,
         time_step: args.time_step,
@@ -209,7 +185,12 @@ fn run_id(scene: &Scene, spec: &str, tau: f64, repeat: usize) -> String {
 /// The plan: per scene the reference, then the trials, interleaved: every tau x solver of
 /// the first trial, then of the second, and so on (ABCABC), so that drift of the machine
 /// spreads over every solver.
-fn plan(args: &CompareArgs, scenes: &[ComparedScene], solvers: &[String], threads: usize) -> Plan {
+fn plan(
+    args: &CompareOptions,
+    scenes: &[ComparedScene],
+    solvers: &[String],
+    threads: usize,
+) -> Plan {
     let mut cases = Vec::new();
     for s in scenes {
         let case = |id: String, label: String, spec: &str, tau: f64| {
@@ -245,9 +226,12 @@ fn plan(args: &CompareArgs, scenes: &[ComparedScene], solvers: &[String], thread
     Plan::new("compare", cases)
 }
 
-/// Runs `pfbench compare` with the solvers of `registry`: plans, runs, collects and writes
-/// the reports.
-pub fn compare(args: &CompareArgs, registry: &Arc<Registry>) -> Result<CompareOutcome> {
+/// `pfbench compare`: every solver of a list on every scene from the same start state under
+/// the same stop rule, judged against a reference run (the paper's Table 1).
+pub struct Compare;
+
+/// The solver specs of `--solvers`, checked in `registry`, with the reference's.
+fn solvers(args: &CompareOptions, registry: &Registry) -> Result<Vec<String>> {
     let solvers = split_specs(&args.solvers);
     if solvers.is_empty() {
         bail!("--solvers: no solver given");
@@ -255,44 +239,130 @@ pub fn compare(args: &CompareArgs, registry: &Arc<Registry>) -> Result<CompareOu
     check_specs(registry, "--solvers", &solvers)?;
     let reference = args.reference.iter().filter(|r| *r != NO_REFERENCE);
     check_specs(registry, "--reference", reference)?;
-    let scenes = load_scenes(args)?;
-    let name = scenes
-        .first()
-        .map_or(String::new(), |s| s.scene.name.clone());
-    let mut setup = Setup::open(&args.output, &name, "compare", registry, None)?;
-    let plan = plan(args, &scenes, &solvers, setup.threads);
-    let results = setup.runner.run(&plan)?;
-    if results.interrupted {
-        eprintln!("interrupted: writing the reports of the runs done");
+    Ok(solvers)
+}
+
+impl Experiment for Compare {
+    type Options = CompareOptions;
+    type Report = CompareReport;
+
+    fn name(&self) -> &'static str {
+        "compare"
     }
-    let bounds = Bounds {
-        max_density_error: args.max_density_error,
-        max_deviation_d: args.max_deviation,
-    };
-    let mut report = CompareReport {
-        schema_version: SCHEMA_VERSION,
-        metadata: setup.metadata.clone(),
-        steps: args.steps,
-        warmup: args.warmup,
-        solvers: solvers.clone(),
-        bounds,
-        repeat: args.repeat.most(),
-        duration_s: args.duration,
-        phase_window_s: Some(args.phase_window),
-        overrides: overrides(args),
-        scenes: Vec::new(),
-    };
-    for s in &scenes {
-        if let Some(r) = collect_scene(&setup.dir, s, args, &solvers, &results, &bounds)? {
-            report.scenes.push(r);
+
+    fn report_file(&self) -> &'static str {
+        "table.json"
+    }
+
+    fn markdown_file(&self) -> Option<&'static str> {
+        Some("table.md")
+    }
+
+    fn output<'a>(&self, options: &'a mut CompareOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &CompareOptions, registry: &Registry) -> Result<String> {
+        solvers(args, registry)?;
+        let scenes = load_scenes(args)?;
+        Ok(scenes
+            .first()
+            .map_or(String::new(), |s| s.scene.name.clone()))
+    }
+
+    fn plan(&self, args: &CompareOptions, context: &Context) -> Result<Planned> {
+        let solvers = solvers(args, &context.registry)?;
+        let scenes = load_scenes(args)?;
+        Ok(plan(args, &scenes, &solvers, context.threads).into())
+    }
+
+    fn collect(
+        &self,
+        args: &CompareOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<CompareReport> {
+        let solvers = solvers(args, &context.registry)?;
+        let scenes = load_scenes(args)?;
+        let bounds = Bounds {
+            max_density_error: args.max_density_error,
+            max_deviation_d: args.max_deviation,
+        };
+        let mut report = CompareReport {
+            schema_version: SCHEMA_VERSION,
+            metadata: context.metadata.clone(),
+            steps: args.steps,
+            warmup: args.warmup,
+            solvers: solvers.clone(),
+            bounds,
+            repeat: args.repeat.most(),
+            duration_s: args.duration,
+            phase_window_s: Some(args.phase_window),
+            overrides: overrides(args),
+            scenes: Vec::new(),
+        };
+        for s in &scenes {
+            if let Some(r) = collect_scene(&context.dir, s, args, &solvers, results, &bounds)? {
+                report.scenes.push(r);
+            }
         }
+        Ok(report)
     }
-    let files = publish::compare(&setup.dir, &report)?;
-    Ok(CompareOutcome {
-        report,
-        dir: setup.dir,
-        files,
-    })
+
+    fn metadata<'a>(&self, report: &'a CompareReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &CompareReport) -> String {
+        markdown::compare::table_markdown(report)
+    }
+
+    fn printed(&self, report: &CompareReport) -> String {
+        markdown::compare::table1_markdown(report)
+    }
+
+    fn charts(&self, report: &CompareReport) -> Vec<Chart> {
+        charts::compare::compare_charts(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &CompareReport) -> Result<usize> {
+        write_csv(&dir.join("table.csv"), csv_rows::table_rows(report))?;
+        Ok(1)
+    }
+
+    fn diff(&self, old: &CompareReport, new: &CompareReport) -> Option<DiffReport> {
+        let sides = |r: &CompareReport| -> Vec<Keyed> {
+            r.scenes
+                .iter()
+                .flat_map(|s| s.runs.iter().map(|run| keyed(&s.name, run)))
+                .collect()
+        };
+        let side = |r| Sides {
+            rows: sides(r),
+            metadata: r.metadata.clone(),
+        };
+        Some(match_rows("tau", side(old), side(new)))
+    }
+}
+
+/// A run of a compare report as a diff row's side.
+fn keyed(scene: &str, run: &RunResult) -> Keyed {
+    let (ms_low, ms_high) = run.ms_interval();
+    Keyed {
+        scene: scene.to_string(),
+        solver: run.solver.spec.clone(),
+        setting: format!("{:e}", run.tau),
+        side: DiffSide {
+            ms_per_step: run.ms_per_step(),
+            ms_low,
+            ms_high,
+            trials: run.trials(),
+            outer_iterations_per_step: run.figures.outer_iterations_per_step,
+            steps_at_max_iterations: run.figures.steps_at_max_iterations,
+            density_error_mean: run.figures.density_error_mean,
+            artifacts: run.artifacts.clone(),
+        },
+    }
 }
 
 /// A finished run and its final positions by id (none if it ended early).
@@ -313,7 +383,7 @@ struct Reference<'a> {
 fn collect_scene(
     dir: &Path,
     s: &ComparedScene,
-    args: &CompareArgs,
+    args: &CompareOptions,
     solvers: &[String],
     results: &Results,
     bounds: &Bounds,
@@ -394,9 +464,9 @@ fn reference_convergence(tau: f64, rows: &[StepRow]) -> ReferenceConvergence {
         steps: rows.len(),
         steps_at_max_iterations: rows
             .iter()
-            .filter(|r| r.status == crate::schema::status::StepOutcome::MaxIterations)
+            .filter(|r| r.status == pf_schema::status::StepOutcome::MaxIterations)
             .count(),
-        last_increment_median_d: crate::schema::figures::median(increments.clone()),
+        last_increment_median_d: pf_schema::figures::median(increments.clone()),
         last_increment_max_d: increments.iter().copied().fold(0.0, f64::max),
     }
 }
@@ -459,12 +529,12 @@ struct Against<'a> {
 }
 
 /// The solver of a case that failed before its spec was resolved: the spec alone.
-fn unresolved(summary: &CaseSummary) -> crate::schema::case::SolverInfo {
+fn unresolved(summary: &CaseSummary) -> pf_schema::case::SolverInfo {
     let spec = summary
         .case
         .as_ref()
         .map_or(String::new(), |c| c.solver.clone());
-    crate::schema::case::SolverInfo {
+    pf_schema::case::SolverInfo {
         backend: spec.clone(),
         spec,
         backend_params: Default::default(),

@@ -4,67 +4,56 @@
 //! the same K steps and exactly N outer iterations of the next, each logged with its wall
 //! time and `max_j |X_j(k) - X*_j| / d` (the logging itself not timed).
 
-use std::path::PathBuf;
-use std::sync::Arc;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
+use pf_scenes::Scene;
 use pf_scenes::format::RelaxationSpec;
 use pf_solvers::Registry;
 
-use super::defaults::{PAPER_SOLVERS, reference_solver};
-use super::options::{OutputArgs, at_least_one, parse_relaxation, split_specs};
-use super::setup::Setup;
+use super::defaults::reference_solver;
+use super::options::{OutputOptions, split_specs};
+use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
-use crate::output::dir::path_safe;
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::case::TaskOutput;
-use crate::schema::convergence::{ConvergenceReport, Curve, FixedPoint};
-use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::chart::Chart;
+use pf_report::{charts, csv_rows, markdown};
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::case::TaskOutput;
+use pf_schema::convergence::{ConvergenceReport, Curve, FixedPoint};
+use pf_schema::metadata::Metadata;
+use pf_schema::output::dir::path_safe;
+use pf_schema::output::files::write_csv;
+use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
 
 /// Options of `pfbench convergence`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct ConvergenceArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ConvergenceOptions {
     /// Scene file (JSON).
     pub scene: PathBuf,
     /// Study the step after this many steps of the reference solver.
-    #[arg(long)]
     pub step: usize,
     /// Solver specs, comma-separated (as for `compare`).
-    #[arg(long, default_value = PAPER_SOLVERS)]
     pub solvers: String,
     /// Outer iterations each solver runs in the studied step.
-    #[arg(long, default_value_t = 50, value_parser = at_least_one)]
     pub iterations: usize,
     /// The reference solver; default: `diagonal` for selection, `ldlt` for centered.
-    #[arg(long)]
     pub reference: Option<String>,
     /// tau of the reference fixed point.
-    #[arg(long, default_value_t = 1e-10)]
     pub reference_tau: f64,
     /// `K_max` of the reference fixed point.
-    #[arg(long, default_value_t = 2000, value_parser = at_least_one)]
     pub reference_iterations: usize,
     /// Override the scene's local-projection relaxation (`none` or `neighbor_count`).
-    #[arg(long, value_parser = parse_relaxation)]
     pub relaxation: Option<RelaxationSpec>,
     /// Threads, output directory, --force, --resume, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
-}
-
-/// What `convergence` did.
-pub struct ConvergenceOutcome {
-    /// The report.
-    pub report: ConvergenceReport,
-    /// The result directory.
-    pub dir: PathBuf,
+    pub output: OutputOptions,
 }
 
 const FIXED_POINT_ID: &str = "fixed-point";
 
-fn plan(args: &ConvergenceArgs, reference: &str, solvers: &[String], threads: usize) -> Plan {
+fn plan(args: &ConvergenceOptions, reference: &str, solvers: &[String], threads: usize) -> Plan {
     let source = SceneSource::File(args.scene.clone());
     let overrides = SceneOverrides {
         relaxation: args.relaxation,
@@ -98,8 +87,11 @@ fn plan(args: &ConvergenceArgs, reference: &str, solvers: &[String], threads: us
     Plan::new("convergence", cases)
 }
 
-/// Runs `pfbench convergence`.
-pub fn convergence(args: &ConvergenceArgs, registry: &Arc<Registry>) -> Result<ConvergenceOutcome> {
+/// `pfbench convergence`: error against run time inside one time step, per solver.
+pub struct Convergence;
+
+/// The scene, the solvers and the reference solver of `args`, checked in `registry`.
+fn checked(args: &ConvergenceOptions, registry: &Registry) -> Result<(Scene, Vec<String>, String)> {
     let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
     let solvers = split_specs(&args.solvers);
     if solvers.is_empty() {
@@ -114,57 +106,112 @@ pub fn convergence(args: &ConvergenceArgs, registry: &Arc<Registry>) -> Result<C
         .clone()
         .unwrap_or_else(|| reference_solver(scene.formulation).to_string());
     check_specs(registry, "--reference", [&reference])?;
-    let mut setup = Setup::open(&args.output, &scene.name, "convergence", registry, None)?;
-    let plan = plan(args, &reference, &solvers, setup.threads);
-    let results = setup.runner.run(&plan)?;
-    let Some(fixed) = results.get(FIXED_POINT_ID) else {
-        bail!("interrupted before the fixed point was found");
-    };
-    let TaskOutput::FixedPoint {
-        iterations,
-        last_increment_d,
-        status,
-    } = &fixed.output
-    else {
-        bail!(
-            "the run to step {} or its fixed point did not complete: {}",
-            args.step,
-            fixed.message.clone().unwrap_or_default()
-        );
-    };
-    let curves = plan.cases[1..]
-        .iter()
-        .filter_map(|c| results.get(&c.id))
-        .filter_map(|s| match (&s.output, &s.solver) {
-            (TaskOutput::Iterates { points, message }, Some(solver)) => Some(Curve {
-                solver: solver.clone(),
-                message: message.clone(),
-                points: points.clone(),
-            }),
-            _ => None,
-        })
-        .collect();
-    let report = ConvergenceReport {
-        schema_version: SCHEMA_VERSION,
-        metadata: setup.metadata.clone(),
-        scene_name: scene.name.clone(),
-        scene_file: args.scene.display().to_string(),
-        fluid_particles: fixed.fluid_particles,
-        step: args.step,
-        iterations: args.iterations,
-        reference: FixedPoint {
-            solver: reference,
-            tau: args.reference_tau,
-            max_iterations: args.reference_iterations,
-            iterations: *iterations,
-            last_increment_d: *last_increment_d,
-            status: *status,
-        },
-        curves,
-    };
-    publish::convergence(&setup.dir, &report)?;
-    Ok(ConvergenceOutcome {
-        report,
-        dir: setup.dir,
-    })
+    Ok((scene, solvers, reference))
+}
+
+impl Experiment for Convergence {
+    type Options = ConvergenceOptions;
+    type Report = ConvergenceReport;
+
+    fn name(&self) -> &'static str {
+        "convergence"
+    }
+
+    fn report_file(&self) -> &'static str {
+        "convergence.json"
+    }
+
+    fn output<'a>(&self, options: &'a mut ConvergenceOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &ConvergenceOptions, registry: &Registry) -> Result<String> {
+        Ok(checked(args, registry)?.0.name)
+    }
+
+    fn plan(&self, args: &ConvergenceOptions, context: &Context) -> Result<Planned> {
+        let (_, solvers, reference) = checked(args, &context.registry)?;
+        Ok(plan(args, &reference, &solvers, context.threads).into())
+    }
+
+    fn collect(
+        &self,
+        args: &ConvergenceOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<ConvergenceReport> {
+        let (scene, _, reference) = checked(args, &context.registry)?;
+        let Some(fixed) = results.get(FIXED_POINT_ID) else {
+            bail!("interrupted before the fixed point was found");
+        };
+        let TaskOutput::FixedPoint {
+            iterations,
+            last_increment_d,
+            status,
+        } = &fixed.output
+        else {
+            bail!(
+                "the run to step {} or its fixed point did not complete: {}",
+                args.step,
+                fixed.message.clone().unwrap_or_default()
+            );
+        };
+        let curves = results
+            .done
+            .iter()
+            .filter(|(c, _)| c.id != FIXED_POINT_ID)
+            .map(|(_, s)| s)
+            .filter_map(|s| match (&s.output, &s.solver) {
+                (TaskOutput::Iterates { points, message }, Some(solver)) => Some(Curve {
+                    solver: solver.clone(),
+                    message: message.clone(),
+                    points: points.clone(),
+                }),
+                _ => None,
+            })
+            .collect();
+        let report = ConvergenceReport {
+            schema_version: SCHEMA_VERSION,
+            metadata: context.metadata.clone(),
+            scene_name: scene.name.clone(),
+            scene_file: args.scene.display().to_string(),
+            fluid_particles: fixed.fluid_particles,
+            step: args.step,
+            iterations: args.iterations,
+            reference: FixedPoint {
+                solver: reference,
+                tau: args.reference_tau,
+                max_iterations: args.reference_iterations,
+                iterations: *iterations,
+                last_increment_d: *last_increment_d,
+                status: *status,
+            },
+            curves,
+        };
+        Ok(report)
+    }
+
+    fn metadata<'a>(&self, report: &'a ConvergenceReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &ConvergenceReport) -> String {
+        markdown::convergence::convergence_markdown(report)
+    }
+
+    fn printed(&self, _report: &ConvergenceReport) -> String {
+        String::new()
+    }
+
+    fn charts(&self, report: &ConvergenceReport) -> Vec<Chart> {
+        charts::convergence::convergence_charts(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &ConvergenceReport) -> Result<usize> {
+        write_csv(
+            &dir.join("convergence.csv"),
+            csv_rows::convergence_rows(report),
+        )?;
+        Ok(1)
+    }
 }

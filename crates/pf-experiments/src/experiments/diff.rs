@@ -1,131 +1,84 @@
-//! `pfbench diff OLD NEW`: two compare reports of the same experiment matched row by row
-//! (scene, solver, tau), each row's timing ratio with the interval its trials' noise allows
-//! and a verdict, beside the changes in outer iterations, density error and artifacts
-//! (docs/design.md §5.11). Nothing is rerun.
+//! `pfbench diff OLD NEW`: two reports of one experiment matched row by row (scene, solver
+//! and a setting the experiment names), each row's timing ratio with the interval its
+//! trials' noise allows and a verdict, beside the changes in outer iterations, density
+//! error and artifacts (docs/design.md §5.11). Nothing is rerun. Each experiment that
+//! defines a diff lists its rows as [`Keyed`]; the matching and the verdicts are here.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use pf_schema::diff::{DiffReport, DiffRow, DiffSide, Verdict};
+use pf_schema::metadata::Metadata;
+use pf_schema::spread::Spread;
 
-use super::options::parse_share;
-use crate::schema::compare::{CompareReport, RunResult};
-use crate::schema::diff::{DiffReport, DiffRow, DiffSide, Verdict};
-use crate::schema::read::read;
-
-/// Options of `pfbench diff`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct DiffArgs {
-    /// The old report: a compare directory (its table.json) or the JSON file.
-    pub old: PathBuf,
-    /// The new report, the same way.
-    pub new: PathBuf,
-    /// Exit with status 3 when a row is slower by more than this share (0.05: 5%) beyond
-    /// its noise: the ratio's whole interval above 1 + share.
-    #[arg(long, value_name = "SHARE", value_parser = parse_share)]
-    pub fail_above: Option<f64>,
+/// One configuration of a report as a diff sees it.
+pub struct Keyed {
+    /// Scene name.
+    pub scene: String,
+    /// Solver spec.
+    pub solver: String,
+    /// The rest of the key, as printed (`1e-3`).
+    pub setting: String,
+    /// Its figures.
+    pub side: DiffSide,
 }
 
-/// The report file a path names: the file itself, or `table.json` in a directory.
-fn report_file(path: &Path) -> Result<PathBuf> {
-    let file = match path.is_dir() {
-        true => path.join("table.json"),
-        false => path.to_path_buf(),
-    };
-    if !file.is_file() {
-        bail!(
-            "{}: no compare report (a directory with table.json, or the JSON file)",
-            file.display()
-        );
+impl Keyed {
+    /// The key as the report prints it: `scene solver name=setting`.
+    fn key(&self, name: &str) -> String {
+        format!("{} {} {name}={}", self.scene, self.solver, self.setting)
     }
-    Ok(file)
 }
 
-/// Reads both reports and matches them.
-pub fn diff(args: &DiffArgs) -> Result<DiffReport> {
-    let (old_file, new_file) = (report_file(&args.old)?, report_file(&args.new)?);
-    let old: CompareReport = read(&old_file)?;
-    let new: CompareReport = read(&new_file)?;
-    Ok(match_reports(
-        &old,
-        &new,
-        old_file.display().to_string(),
-        new_file.display().to_string(),
-    ))
+/// A side's timing: the median over trials with its bootstrap interval, or `mean_ms` alone
+/// (one trial) where no spread was recorded.
+pub fn timing(spread: Option<&Spread>, mean_ms: f64) -> (f64, f64, f64, usize) {
+    spread.map_or((mean_ms, mean_ms, mean_ms, 1), |s| {
+        (s.median, s.ci_low, s.ci_high, s.values.len())
+    })
 }
 
-/// A row's key as the report prints it.
-fn key(scene: &str, run: &RunResult) -> String {
-    format!("{scene} {} tau={:e}", run.solver.spec, run.tau)
+/// A report's side of its rows, with its metadata.
+pub struct Sides {
+    /// The rows, in the report's order.
+    pub rows: Vec<Keyed>,
+    /// How the report was made.
+    pub metadata: Metadata,
 }
 
-/// Every run of a report with its key and scene, in the report's order.
-fn rows(report: &CompareReport) -> Vec<(String, &str, &RunResult)> {
-    report
-        .scenes
+/// Matches the rows of `old` and `new` by their key; `setting` names the key's last part.
+pub fn match_rows(setting: &str, old: Sides, new: Sides) -> DiffReport {
+    let old_keys: BTreeMap<String, &Keyed> = old.rows.iter().map(|k| (k.key(setting), k)).collect();
+    let new_keys: BTreeSet<String> = new.rows.iter().map(|k| k.key(setting)).collect();
+    let rows = new
+        .rows
         .iter()
-        .flat_map(|s| {
-            s.runs
-                .iter()
-                .map(move |r| (key(&s.name, r), s.name.as_str(), r))
-        })
-        .collect()
-}
-
-/// Matches the runs of `old` and `new` by scene, solver and tau.
-pub fn match_reports(
-    old: &CompareReport,
-    new: &CompareReport,
-    old_name: String,
-    new_name: String,
-) -> DiffReport {
-    let (old_rows, new_rows) = (rows(old), rows(new));
-    let old_by_key: BTreeMap<&str, &RunResult> =
-        old_rows.iter().map(|(k, _, r)| (k.as_str(), *r)).collect();
-    let new_keys: BTreeSet<&str> = new_rows.iter().map(|(k, _, _)| k.as_str()).collect();
-    let matched = new_rows
-        .iter()
-        .filter_map(|(k, scene, run)| old_by_key.get(k.as_str()).map(|b| row(scene, b, run)))
+        .filter_map(|n| old_keys.get(&n.key(setting)).map(|o| row(o, n)))
         .collect();
-    let unmatched = |rows: &[(String, &str, &RunResult)], in_other: &dyn Fn(&str) -> bool| {
+    let only = |rows: &[Keyed], other: &dyn Fn(&str) -> bool| -> Vec<String> {
         rows.iter()
-            .filter(|(k, _, _)| !in_other(k))
-            .map(|(k, _, _)| k.clone())
+            .map(|k| k.key(setting))
+            .filter(|k| !other(k))
             .collect()
     };
     DiffReport {
-        old: old_name,
-        new: new_name,
-        old_metadata: old.metadata.clone(),
-        new_metadata: new.metadata.clone(),
-        rows: matched,
-        only_old: unmatched(&old_rows, &|k| new_keys.contains(k)),
-        only_new: unmatched(&new_rows, &|k| old_by_key.contains_key(k)),
-    }
-}
-
-/// One run's side of a row.
-fn side(run: &RunResult) -> DiffSide {
-    let (ms_low, ms_high) = run.ms_interval();
-    DiffSide {
-        ms_per_step: run.ms_per_step(),
-        ms_low,
-        ms_high,
-        trials: run.trials(),
-        outer_iterations_per_step: run.figures.outer_iterations_per_step,
-        steps_at_max_iterations: run.figures.steps_at_max_iterations,
-        density_error_mean: run.figures.density_error_mean,
-        artifacts: run.artifacts.clone(),
+        setting: setting.to_string(),
+        old: String::new(),
+        new: String::new(),
+        old_metadata: old.metadata,
+        new_metadata: new.metadata,
+        only_old: only(&old.rows, &|k| new_keys.contains(k)),
+        only_new: only(&new.rows, &|k| old_keys.contains_key(k)),
+        rows,
     }
 }
 
 /// The row of one configuration: the ratio new / old of the medians, its interval from the
 /// two bootstrap intervals (new low / old high to new high / old low), and the verdict.
-fn row(scene: &str, old: &RunResult, new: &RunResult) -> DiffRow {
-    let (old, new_side) = (side(old), side(new));
-    let ratio_low = new_side.ms_low / old.ms_high;
-    let ratio_high = new_side.ms_high / old.ms_low;
-    let verdict = if old.trials < 2 || new_side.trials < 2 {
+fn row(old: &Keyed, new: &Keyed) -> DiffRow {
+    let (o, n) = (&old.side, &new.side);
+    let ratio_low = n.ms_low / o.ms_high;
+    let ratio_high = n.ms_high / o.ms_low;
+    let verdict = if o.trials < 2 || n.trials < 2 {
         Verdict::OneTrial
     } else if ratio_high < 1.0 {
         Verdict::Faster
@@ -135,14 +88,14 @@ fn row(scene: &str, old: &RunResult, new: &RunResult) -> DiffRow {
         Verdict::Same
     };
     DiffRow {
-        scene: scene.to_string(),
-        solver: new.solver.spec.clone(),
-        tau: new.tau,
-        ratio: new_side.ms_per_step / old.ms_per_step,
+        scene: new.scene.clone(),
+        solver: new.solver.clone(),
+        setting: new.setting.clone(),
+        ratio: n.ms_per_step / o.ms_per_step,
         ratio_low,
         ratio_high,
         verdict,
-        old,
-        new: new_side,
+        old: o.clone(),
+        new: n.clone(),
     }
 }

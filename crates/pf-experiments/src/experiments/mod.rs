@@ -14,6 +14,7 @@ pub mod phases;
 pub mod rho;
 pub mod setup;
 pub mod single_run;
+pub mod snapshot;
 pub mod spheric;
 pub mod stability;
 pub mod stats;

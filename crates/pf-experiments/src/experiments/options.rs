@@ -1,48 +1,39 @@
-//! Command-line options the experiments share (parsed with clap by the `pfbench` binary):
-//! threads, output directory, counts, formulations, solver lists, tau lists, grids.
+//! Options the experiments share, as plain data (the `pfbench` binary builds them from its
+//! flags, with these parsers): threads, output directory, counts, formulations, solver
+//! lists, tau lists, grids.
 
 use std::path::PathBuf;
 
-use crate::execute::runner::RunMode;
 use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
+use serde::{Deserialize, Serialize};
 
 /// The two optional bounds of a step (docs/design.md eq. 2.17a and 2.18c), off by default
 /// (the paper's method); `run`, `compare` and `stability` take them.
-#[derive(Clone, Copy, Debug, Default, clap::Args)]
-pub struct BoundArgs {
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct BoundOptions {
     /// Bound every particle's correction per step to B d (docs/design.md eq. 2.17a).
-    #[arg(long, value_name = "B", value_parser = parse_positive)]
     pub max_correction: Option<f64>,
     /// Bound the speed a step's correction may add to a particle to G d / h; the rest of the
     /// correction moves it without velocity (docs/design.md eq. 2.18c).
-    #[arg(long, value_name = "G", value_parser = parse_positive)]
     pub max_speed_gain: Option<f64>,
 }
 
 /// The options every command that writes a result directory shares.
-#[derive(Clone, Debug, Default, clap::Args)]
-pub struct OutputArgs {
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct OutputOptions {
     /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
     pub threads: Option<usize>,
     /// Output directory; default: a new directory under results/runs/.
-    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write into a non-empty output directory (its earlier cases are removed).
-    #[arg(long, conflicts_with = "resume")]
     pub force: bool,
     /// Go on with an experiment in a non-empty --out: its complete cases are kept, the rest run.
-    #[arg(long)]
     pub resume: bool,
     /// No progress output (and, for `run`, no summary).
-    #[arg(long, short)]
     pub quiet: bool,
-    /// Run, only plan (`pfbench plan`) or only collect (`pfbench collect`); not an option.
-    #[arg(skip)]
-    pub mode: RunMode,
 }
 
-impl OutputArgs {
+impl OutputOptions {
     /// The thread count: as given, else every logical CPU.
     pub fn thread_count(&self) -> usize {
         self.threads.unwrap_or_else(default_threads)
@@ -154,7 +145,7 @@ pub fn split_specs(text: &str) -> Vec<String> {
 }
 
 /// Trials per configuration: one count for every scene, or one per scene in order.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Repeats(pub Vec<usize>);
 
 /// Parses `3` or `3,3,1,1`: whole numbers of at least 1.
@@ -187,7 +178,7 @@ impl Repeats {
 }
 
 /// A list of stop tolerances.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Taus(pub Vec<f64>);
 
 /// Parses `1e-3,1e-2,...`: positive finite numbers.
@@ -200,7 +191,7 @@ pub fn parse_taus(text: &str) -> Result<Taus, String> {
 }
 
 /// A grid of values `from, from + step, ..., to`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Grid(pub Vec<f64>);
 
 /// Parses `FROM:TO:STEP` (`from <= to`, `step > 0`, at most 10,000 points).

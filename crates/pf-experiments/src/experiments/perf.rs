@@ -5,24 +5,28 @@
 //! process of its own, so its peak memory is its own; a failed case is recorded and the next
 //! one runs.
 
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
-use super::options::{OutputArgs, at_least_one};
-use super::setup::Setup;
+use super::diff::{Keyed, Sides, match_rows, timing};
+use super::options::OutputOptions;
 use super::stats::{machines, spread_of, steal_max};
-use crate::execute::runner::{Results, RunMode};
-use crate::output::dir::path_safe;
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::case::CaseSummary;
-use crate::schema::figures::{RunFigures, median};
-use crate::schema::perf::{PerfFailure, PerfReport, PerfRow};
-use crate::schema::plan::{Case, Plan, SceneSource, Stop};
-use crate::schema::status::RunStatus;
+use crate::execute::runner::Results;
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::{csv_rows, markdown};
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::case::CaseSummary;
+use pf_schema::diff::{DiffReport, DiffSide};
+use pf_schema::figures::{RunFigures, median};
+use pf_schema::metadata::Metadata;
+use pf_schema::output::dir::path_safe;
+use pf_schema::output::files::write_csv;
+use pf_schema::perf::{PerfFailure, PerfReport, PerfRow};
+use pf_schema::plan::{Case, Plan, SceneSource, Stop};
+use pf_schema::status::RunStatus;
 
 /// The scenes `perf` measures by default, 5,000 to 298,000 fluid particles.
 pub const PERF_SCENES: [&str; 5] = [
@@ -34,60 +38,27 @@ pub const PERF_SCENES: [&str; 5] = [
 ];
 
 /// Options of `pfbench perf`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct PerfArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PerfOptions {
     /// Scene files; default: the five bench scenes from 5k to 298k fluid particles.
-    #[arg(long, num_args = 1..)]
     pub scenes: Vec<PathBuf>,
     /// Thread counts, comma-separated.
-    #[arg(long, value_delimiter = ',', value_parser = at_least_one, default_value = "1,2")]
     pub threads: Vec<usize>,
     /// Outer local/global passes per step (the stop rule is bypassed).
-    #[arg(long, value_parser = at_least_one, default_value_t = 3)]
     pub passes: usize,
     /// A second pass count, run too: ms per extra pass = the difference of the mean steps
     /// without their neighbour search (the same work in both runs) over the difference of
     /// the passes (0: not measured).
-    #[arg(long, default_value_t = 6)]
     pub extra_passes: usize,
     /// Steps per run (the first two are warm-up, left out of the figures).
-    #[arg(long, value_parser = at_least_one, default_value_t = 100)]
     pub steps: usize,
     /// Trials of every case, interleaved (every case once, then again, ...): each figure
     /// of a row is the median over its trials.
-    #[arg(long, value_parser = at_least_one, default_value_t = 3)]
     pub repeat: usize,
     /// Solver spec (the reference's: the exact diagonal solve of `selection`).
-    #[arg(long, default_value = "diagonal")]
     pub solver: String,
-    /// Output directory; default: a new directory under results/runs/ (scripts/perf.sh
-    /// writes the committed results/perf).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory (its earlier cases are removed).
-    #[arg(long, conflicts_with = "resume")]
-    pub force: bool,
-    /// Go on with a perf run in a non-empty --out: its complete cases are kept.
-    #[arg(long)]
-    pub resume: bool,
-    /// No progress lines.
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// The `pfbench` binary that runs each case in a process of its own (set by the
-    /// binary; none: every case runs in this process and no peak memory is recorded).
-    #[arg(skip)]
-    pub exe: Option<PathBuf>,
-    /// Run, only plan (`pfbench plan`) or only collect (`pfbench collect`); not an option.
-    #[arg(skip)]
-    pub mode: RunMode,
-}
-
-/// What `perf` did.
-pub struct PerfOutcome {
-    /// The report.
-    pub report: PerfReport,
-    /// The result directory.
-    pub dir: PathBuf,
+    /// Output directory, --force, --resume, --quiet (its `threads` unused: the list above).
+    pub output: OutputOptions,
 }
 
 fn case_id(scene: &Path, threads: usize, passes: usize, repeat: usize) -> String {
@@ -98,13 +69,13 @@ fn case_id(scene: &Path, threads: usize, passes: usize, repeat: usize) -> String
 }
 
 /// The pass counts run: `passes`, then `extra_passes` when measured.
-fn pass_counts(args: &PerfArgs) -> Vec<usize> {
+fn pass_counts(args: &PerfOptions) -> Vec<usize> {
     std::iter::once(args.passes)
         .chain((args.extra_passes > 0).then_some(args.extra_passes))
         .collect()
 }
 
-fn plan(args: &PerfArgs, scenes: &[PathBuf]) -> Plan {
+fn plan(args: &PerfOptions, scenes: &[PathBuf]) -> Plan {
     let mut cases = Vec::new();
     for repeat in 0..args.repeat {
         for scene in scenes {
@@ -130,8 +101,12 @@ fn plan(args: &PerfArgs, scenes: &[PathBuf]) -> Plan {
     Plan::new("perf", cases)
 }
 
-/// Runs `pfbench perf`.
-pub fn perf(args: &PerfArgs, registry: &Arc<Registry>) -> Result<PerfOutcome> {
+/// `pfbench perf`: the cost of the time step at a fixed number of passes, per scene and
+/// thread count, each case in a process of its own.
+pub struct Perf;
+
+/// The scenes of `args` (default: [`PERF_SCENES`]), each checked to exist.
+fn scenes(args: &PerfOptions) -> Result<Vec<PathBuf>> {
     if args.extra_passes != 0 && args.extra_passes <= args.passes {
         bail!(
             "--extra-passes {} must be larger than --passes {} (or 0)",
@@ -149,25 +124,91 @@ pub fn perf(args: &PerfArgs, registry: &Arc<Registry>) -> Result<PerfOutcome> {
             bail!("{}: no such scene file", scene.display());
         }
     }
-    let output = OutputArgs {
-        threads: None,
-        out: args.out.clone(),
-        force: args.force,
-        resume: args.resume,
-        quiet: args.quiet,
-        mode: args.mode.clone(),
-    };
-    let mut setup = Setup::open(&output, "perf", "perf", registry, args.exe.clone())?;
-    let results = setup.runner.run(&plan(args, &scenes))?;
-    let report = collect(args, &scenes, &results);
-    publish::perf(&setup.dir, &report)?;
-    Ok(PerfOutcome {
-        report,
-        dir: setup.dir,
-    })
+    Ok(scenes)
 }
 
-fn collect(args: &PerfArgs, scenes: &[PathBuf], results: &Results) -> PerfReport {
+impl Experiment for Perf {
+    type Options = PerfOptions;
+    type Report = PerfReport;
+
+    fn name(&self) -> &'static str {
+        "perf"
+    }
+
+    fn report_file(&self) -> &'static str {
+        "perf.json"
+    }
+
+    fn markdown_file(&self) -> Option<&'static str> {
+        Some("perf.md")
+    }
+
+    fn output<'a>(&self, options: &'a mut PerfOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &PerfOptions, _registry: &Registry) -> Result<String> {
+        scenes(args)?;
+        Ok("perf".to_string())
+    }
+
+    fn plan(&self, args: &PerfOptions, _context: &Context) -> Result<Planned> {
+        Ok(plan(args, &scenes(args)?).into())
+    }
+
+    fn collect(
+        &self,
+        args: &PerfOptions,
+        _context: &Context,
+        results: &Results,
+    ) -> Result<PerfReport> {
+        Ok(collect(args, &scenes(args)?, results))
+    }
+
+    fn metadata<'a>(&self, report: &'a PerfReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &PerfReport) -> String {
+        markdown::perf::perf_markdown(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &PerfReport) -> Result<usize> {
+        write_csv(&dir.join("perf.csv"), csv_rows::perf_rows(report))?;
+        Ok(1)
+    }
+
+    fn diff(&self, old: &PerfReport, new: &PerfReport) -> Option<DiffReport> {
+        let side = |r: &PerfReport| Sides {
+            rows: r.rows.iter().map(|row| keyed(&r.solver, row)).collect(),
+            metadata: r.metadata.clone(),
+        };
+        Some(match_rows("threads, passes", side(old), side(new)))
+    }
+}
+
+/// A row of a perf report as a diff row's side (a fixed pass count: no density error).
+fn keyed(solver: &str, row: &PerfRow) -> Keyed {
+    let spread = row.mean_ms_per_step_spread.as_ref();
+    let (ms_per_step, ms_low, ms_high, trials) = timing(spread, row.mean_ms_per_step);
+    Keyed {
+        scene: row.scene.clone(),
+        solver: solver.to_string(),
+        setting: format!("{} threads, {} passes", row.threads, row.passes),
+        side: DiffSide {
+            ms_per_step,
+            ms_low,
+            ms_high,
+            trials,
+            outer_iterations_per_step: row.passes as f64,
+            steps_at_max_iterations: 0,
+            density_error_mean: f64::NAN,
+            artifacts: Vec::new(),
+        },
+    }
+}
+
+fn collect(args: &PerfOptions, scenes: &[PathBuf], results: &Results) -> PerfReport {
     let (mut rows, mut failures) = (Vec::new(), Vec::new());
     for scene in scenes {
         for &threads in &args.threads {
@@ -211,9 +252,7 @@ fn collect(args: &PerfArgs, scenes: &[PathBuf], results: &Results) -> PerfReport
         repeat: args.repeat,
         rows,
         failures,
-        metadata: crate::schema::metadata::Metadata::collect(
-            args.threads.iter().copied().max().unwrap_or(1),
-        ),
+        metadata: Metadata::collect(args.threads.iter().copied().max().unwrap_or(1)),
     }
 }
 
@@ -228,7 +267,7 @@ fn row_of(
     base: &[&CaseSummary],
     extra: Option<&[&CaseSummary]>,
     threads: usize,
-    args: &PerfArgs,
+    args: &PerfOptions,
 ) -> PerfRow {
     let first = base[0];
     let without_search = |t: &[&CaseSummary]| {

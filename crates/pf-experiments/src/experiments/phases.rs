@@ -3,10 +3,10 @@
 //! largest speed, so
 //! a whole run shows where solvers differ.
 
-use crate::schema::compare::Phase;
-use crate::schema::figures::mean;
-use crate::schema::status::StepOutcome;
-use crate::schema::steps::StepRow;
+use pf_schema::compare::Phase;
+use pf_schema::figures::mean;
+use pf_schema::status::StepOutcome;
+use pf_schema::steps::StepRow;
 
 /// The windows `[k w, (k+1) w)` of `rows` by the simulated time at each step's start, in
 /// order; windows without steps are left out.
@@ -46,7 +46,16 @@ mod tests {
     fn row(step: usize, h: f64, ms: f64, outer: usize) -> StepRow {
         StepRow {
             max_speed_m_s: step as f64,
-            ..crate::schema::steps::test_row(step, h, ms, outer)
+            ..StepRow {
+                step,
+                time_s: h * step as f64,
+                h_s: h,
+                total_ms: ms,
+                local_ms: ms,
+                outer_iterations: outer,
+                inner_iterations: outer,
+                ..StepRow::default()
+            }
         }
     }
 

@@ -4,38 +4,33 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use anyhow::{Context, Result};
+use anyhow::{Context as _, Result};
+use pf_schema::metadata::Metadata;
+use pf_schema::output::dir::{create_result_dir, scratch_dir};
 use pf_solvers::Registry;
 
-use super::options::OutputArgs;
-use crate::execute::runner::Runner;
-use crate::output::dir::{create_result_dir, scratch_dir};
-use crate::schema::metadata::Metadata;
+use super::options::OutputOptions;
+use crate::execute::runner::{RunMode, Runner};
+use crate::experiment::Context;
 
-/// An experiment's directory and runner.
+/// An experiment's directory, context and runner.
 pub struct Setup {
-    /// The result directory.
-    pub dir: PathBuf,
-    /// Worker threads of every case.
-    pub threads: usize,
+    /// What its plan and collector are given.
+    pub context: Context,
     /// The runner of its cases.
     pub runner: Runner,
-    /// Where and how (for the report).
-    pub metadata: Metadata,
-    /// No progress output.
-    pub quiet: bool,
 }
 
 impl Setup {
     /// Opens the result directory of `output` (default: a new one named after `name` and
     /// `what` under results/runs/); cases resolve their solvers in `registry`; `child_exe`
-    /// runs isolated cases in their own process.
+    /// runs isolated cases in their own process; `mode` runs or only collects the cases.
     pub fn open(
-        output: &OutputArgs,
-        name: &str,
-        what: &str,
+        output: &OutputOptions,
+        (name, what): (&str, &str),
         registry: &Arc<Registry>,
         child_exe: Option<PathBuf>,
+        mode: RunMode,
     ) -> Result<Self> {
         let dir = output
             .out
@@ -49,12 +44,13 @@ impl Setup {
         }
         let threads = output.thread_count();
         Ok(Self {
-            runner: Runner::new(&dir, output.quiet, child_exe, registry.clone())
-                .with_mode(output.mode.clone()),
-            dir,
-            threads,
-            metadata: Metadata::collect(threads),
-            quiet: output.quiet,
+            runner: Runner::new(&dir, output.quiet, child_exe, registry.clone()).with_mode(mode),
+            context: Context {
+                dir,
+                threads,
+                metadata: Metadata::collect(threads),
+                registry: registry.clone(),
+            },
         })
     }
 }

@@ -11,59 +11,48 @@ use pf_scenes::format::{FormulationSpec, StopMeasureSpec};
 use pf_solvers::Registry;
 
 use super::defaults::default_solver;
-use super::options::{BoundArgs, OutputArgs, at_least_one, parse_formulation, parse_stop_measure};
+use super::options::{BoundOptions, OutputOptions};
 use crate::execute::case::{Env, execute};
 use crate::execute::observer::Observer;
+use crate::execute::recorder::{RecordOptions, Recorder};
 use crate::execute::scene;
 use crate::execute::solver::build_solver;
-use crate::media::frames::FrameFormat;
-use crate::media::recorder::{RecordOptions, Recorder};
-use crate::output::dir::{create_result_dir, scratch_dir};
-use crate::output::files::write_json;
-use crate::schema::case::CaseSummary;
-use crate::schema::plan::{Case, SceneOverrides, SceneSource, Stop};
+use pf_report::media::frames::FrameFormat;
+use pf_schema::case::CaseSummary;
+use pf_schema::output::dir::{create_result_dir, scratch_dir};
+use pf_schema::output::files::write_json;
+use pf_schema::plan::{Case, SceneOverrides, SceneSource, Stop};
 
 /// Options of `pfbench run`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct RunArgs {
+#[derive(Clone, Debug)]
+pub struct RunOptions {
     /// Scene file (JSON); without it, the built-in small dam break (about 5,000 particles).
     pub scene: Option<PathBuf>,
     /// Solver spec (see `pfbench solvers`); default: the scene's `solver`, else `diagonal`
     /// (selection) or `cg:precond=jacobi` (centered).
-    #[arg(long)]
     pub solver: Option<String>,
     /// Override the scene's formulation (`selection` or `centered`).
-    #[arg(long, value_parser = parse_formulation)]
     pub formulation: Option<FormulationSpec>,
     /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain
     /// map's fixed-point residual; the same bound for every accelerator).
-    #[arg(long, value_parser = parse_stop_measure)]
     pub stop_on: Option<StopMeasureSpec>,
     /// The correction and speed-gain bounds (off by default, the paper's method).
-    #[command(flatten)]
-    pub bounds: BoundArgs,
+    pub bounds: BoundOptions,
     /// Number of time steps; default: the scene's `steps`.
-    #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
     /// Exactly this many outer local/global passes per step, bypassing the scene's stop rule
     /// (tau = 0, K_max = PASSES), for a fixed cost per step; recorded in summary.json.
-    #[arg(long, value_parser = at_least_one)]
     pub passes: Option<usize>,
     /// Steps left out of the timing figures (they stay in steps.csv).
-    #[arg(long, default_value_t = 2)]
     pub warmup: usize,
     /// Write a frame of the fluid every this many steps (and the boundary once) to DIR/frames/.
-    #[arg(long, value_parser = at_least_one, value_name = "EVERY")]
     pub frames: Option<usize>,
     /// File format of the frames.
-    #[arg(long, value_enum, default_value_t = FrameFormat::Vtk)]
     pub format: FrameFormat,
     /// Write an animated GIF of the run (front view) to DIR/run.gif.
-    #[arg(long)]
     pub gif: bool,
     /// Threads, output directory, --force, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
+    pub output: OutputOptions,
 }
 
 /// What `pfbench run` did.
@@ -102,7 +91,7 @@ impl Observer for Announce<'_> {
 }
 
 /// Runs `pfbench run` with the solvers of `registry`.
-pub fn run(args: &RunArgs, registry: &Arc<Registry>) -> Result<RunOutcome> {
+pub fn run(args: &RunOptions, registry: &Arc<Registry>) -> Result<RunOutcome> {
     let source = args
         .scene
         .clone()

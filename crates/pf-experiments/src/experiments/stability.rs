@@ -3,29 +3,30 @@
 //! then Anderson's history) on the suite's `base.json`; a verdict per run (stable, degraded, diverged, failed) from its steps. No run
 //! can stop the suite: a diverged or failed run is recorded and the next runs.
 
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context as _, Result, bail};
 use pf_scenes::format::FormulationSpec;
 use pf_solvers::Registry;
 
 use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed, first_blow_up};
-use super::options::{BoundArgs, OutputArgs, at_least_one, parse_formulation, split_specs};
-use super::setup::Setup;
+use super::options::{BoundOptions, OutputOptions, parse_formulation, split_specs};
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::solver::check_specs;
-use crate::output::dir::path_safe;
-use crate::output::steps_csv::read_steps;
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::figures::RunFigures;
-use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource};
-use crate::schema::stability::{
-    CaseInfo, StabilityBounds, StabilityReport, StabilityResult, Verdict,
-};
-use crate::schema::status::RunStatus;
-use crate::schema::steps::StepRow;
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::chart::Chart;
+use pf_report::{charts, csv_rows, markdown};
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::figures::RunFigures;
+use pf_schema::metadata::Metadata;
+use pf_schema::output::dir::path_safe;
+use pf_schema::output::files::write_csv;
+use pf_schema::output::steps_csv::read_steps;
+use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource};
+use pf_schema::stability::{CaseInfo, StabilityBounds, StabilityReport, StabilityResult, Verdict};
+use pf_schema::status::RunStatus;
+use pf_schema::steps::StepRow;
 
 /// The solvers a suite runs by default: every backend, Chebyshev with a fixed and with an
 /// adaptive rho, and Anderson.
@@ -44,35 +45,26 @@ pub const GRID_GAMMA: [&str; 2] = ["0.6", "1"];
 pub const GRID_ANDERSON_M: [&str; 4] = ["1", "3", "5", "10"];
 
 /// Options of `pfbench stability`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct StabilityArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StabilityOptions {
     /// The suite: a directory of scene files (the accelerator grid runs on its base.json).
-    #[arg(long, default_value = "bench-scenes/stability")]
     pub suite: PathBuf,
     /// Solver specs, comma-separated (as for `compare`).
-    #[arg(long, default_value = STABILITY_SOLVERS)]
     pub solvers: String,
     /// Formulations to run every case in, comma-separated.
-    #[arg(long, default_value = "selection,centered")]
     pub formulations: String,
     /// Steps per run; default: each scene's `steps`.
-    #[arg(long, value_parser = at_least_one)]
     pub steps: Option<usize>,
     /// Leave out the accelerator parameter grid.
-    #[arg(long)]
     pub no_grid: bool,
     /// Bound on the mean density error over the second half of a run (fraction of rho0).
-    #[arg(long, default_value_t = 0.01)]
     pub max_density_error: f64,
     /// Largest share of steps at `K_max` of a stable run.
-    #[arg(long, default_value_t = 0.25)]
     pub max_kmax_share: f64,
     /// The correction and speed-gain bounds (off by default, the paper's method).
-    #[command(flatten)]
-    pub bounds: BoundArgs,
+    pub bounds: BoundOptions,
     /// Threads, output directory, --force, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
+    pub output: OutputOptions,
 }
 
 /// The verdict of one run.
@@ -186,15 +178,7 @@ struct SuiteCase {
     blow_up_speed: f64,
 }
 
-/// What `stability` did.
-pub struct StabilityOutcome {
-    /// The report.
-    pub report: StabilityReport,
-    /// The result directory.
-    pub dir: PathBuf,
-}
-
-fn load_suite(args: &StabilityArgs, bounds: &StabilityBounds) -> Result<Vec<SuiteCase>> {
+fn load_suite(args: &StabilityOptions, bounds: &StabilityBounds) -> Result<Vec<SuiteCase>> {
     suite_files(&args.suite)?
         .into_iter()
         .map(|file| {
@@ -220,7 +204,7 @@ fn case_id(case: &str, formulation: FormulationSpec, spec: &str) -> String {
 
 /// Every case x formulation x solver, the grid after the solvers on `base`.
 fn plan(
-    args: &StabilityArgs,
+    args: &StabilityOptions,
     suite: &[SuiteCase],
     formulations: &[FormulationSpec],
     solvers: &[String],
@@ -257,51 +241,113 @@ fn plan(
     Plan::new("stability", cases)
 }
 
-/// Runs `pfbench stability`.
-pub fn stability(args: &StabilityArgs, registry: &Arc<Registry>) -> Result<StabilityOutcome> {
-    let bounds = StabilityBounds {
+/// `pfbench stability`: every solver through the stability suite, a verdict per case.
+pub struct Stability;
+
+/// The verdicts' bounds of `args`.
+fn bounds(args: &StabilityOptions) -> StabilityBounds {
+    StabilityBounds {
         max_density_error: args.max_density_error,
         max_kmax_share: args.max_kmax_share,
         blow_up_factor: BLOW_UP_FACTOR,
-    };
-    let suite = load_suite(args, &bounds)?;
+    }
+}
+
+/// The suite, the solvers (checked in `registry`) and the formulations of `args`.
+fn checked(
+    args: &StabilityOptions,
+    registry: &Registry,
+) -> Result<(Vec<SuiteCase>, Vec<String>, Vec<FormulationSpec>)> {
+    let suite = load_suite(args, &bounds(args))?;
     let solvers = split_specs(&args.solvers);
     check_specs(registry, "--solvers", &solvers)?;
     let formulations = parse_formulations(&args.formulations)?;
-    let mut setup = Setup::open(&args.output, "stability", "suite", registry, None)?;
-    let plan = plan(args, &suite, &formulations, &solvers, setup.threads);
-    let results = setup.runner.run(&plan)?;
-    if results.interrupted {
-        eprintln!("interrupted: writing the reports of the runs done");
+    Ok((suite, solvers, formulations))
+}
+
+impl Experiment for Stability {
+    type Options = StabilityOptions;
+    type Report = StabilityReport;
+
+    fn name(&self) -> &'static str {
+        "stability"
     }
-    let mut report = StabilityReport {
-        schema_version: SCHEMA_VERSION,
-        metadata: setup.metadata.clone(),
-        suite: args.suite.display().to_string(),
-        bounds,
-        max_correction: args.bounds.max_correction,
-        max_speed_gain: args.bounds.max_speed_gain,
-        solvers: solvers.clone(),
-        formulations: formulations.iter().map(|f| f.name().to_string()).collect(),
-        cases: Vec::new(),
-        results: Vec::new(),
-        grid: Vec::new(),
-    };
-    for c in &suite {
-        collect_case(
-            &setup.dir,
-            c,
-            &formulations,
-            &solvers,
-            &results,
-            &mut report,
-        )?;
+
+    fn report_file(&self) -> &'static str {
+        "stability.json"
     }
-    publish::stability(&setup.dir, &report)?;
-    Ok(StabilityOutcome {
-        report,
-        dir: setup.dir,
-    })
+
+    fn markdown_file(&self) -> Option<&'static str> {
+        Some("stability.md")
+    }
+
+    fn output<'a>(&self, options: &'a mut StabilityOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &StabilityOptions, registry: &Registry) -> Result<String> {
+        checked(args, registry)?;
+        Ok("suite".to_string())
+    }
+
+    fn plan(&self, args: &StabilityOptions, context: &Context) -> Result<Planned> {
+        let (suite, solvers, formulations) = checked(args, &context.registry)?;
+        Ok(plan(args, &suite, &formulations, &solvers, context.threads).into())
+    }
+
+    fn collect(
+        &self,
+        args: &StabilityOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<StabilityReport> {
+        let (suite, solvers, formulations) = checked(args, &context.registry)?;
+        let mut report = StabilityReport {
+            schema_version: SCHEMA_VERSION,
+            metadata: context.metadata.clone(),
+            suite: args.suite.display().to_string(),
+            bounds: bounds(args),
+            max_correction: args.bounds.max_correction,
+            max_speed_gain: args.bounds.max_speed_gain,
+            solvers: solvers.clone(),
+            formulations: formulations.iter().map(|f| f.name().to_string()).collect(),
+            cases: Vec::new(),
+            results: Vec::new(),
+            grid: Vec::new(),
+        };
+        for c in &suite {
+            collect_case(
+                &context.dir,
+                c,
+                &formulations,
+                &solvers,
+                results,
+                &mut report,
+            )?;
+        }
+        Ok(report)
+    }
+
+    fn metadata<'a>(&self, report: &'a StabilityReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &StabilityReport) -> String {
+        markdown::stability::stability_markdown(report)
+    }
+
+    fn printed(&self, report: &StabilityReport) -> String {
+        markdown::stability::matrix_markdown(report)
+    }
+
+    fn charts(&self, report: &StabilityReport) -> Vec<Chart> {
+        charts::stability::stability_charts(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &StabilityReport) -> Result<usize> {
+        write_csv(&dir.join("stability.csv"), csv_rows::stability_rows(report))?;
+        Ok(1)
+    }
 }
 
 /// Judges the runs of one suite case into `report`.

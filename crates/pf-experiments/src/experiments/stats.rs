@@ -4,10 +4,10 @@
 
 use pf_core::random::Sequence;
 
-use crate::schema::case::CaseSummary;
-use crate::schema::figures::median;
-use crate::schema::metadata::distinct;
-use crate::schema::spread::Spread;
+use pf_schema::case::CaseSummary;
+use pf_schema::figures::median;
+use pf_schema::metadata::distinct;
+use pf_schema::spread::Spread;
 
 /// Bootstrap resamples per interval.
 pub const RESAMPLES: usize = 2000;

@@ -2,67 +2,56 @@
 //! of the first N steps against Chebyshev's rho, a case per rho and one with `rho=auto`; or
 //! against any other numeric parameter of the solver's last part (`--param S`, `m`, `gate`).
 
-use std::path::PathBuf;
-use std::sync::Arc;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
 use pf_scenes::format::StopMeasureSpec;
 
-use super::options::{Grid, OutputArgs, at_least_one, parse_grid, parse_stop_measure};
+use super::diff::{Keyed, Sides, match_rows, timing};
+use super::options::{Grid, OutputOptions, parse_grid};
 use super::rho::{argmin, with_param, with_rho_text};
-use super::setup::Setup;
 use super::stats::{machines, spread_of, steal_max};
 use crate::execute::runner::Results;
 use crate::execute::scene;
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::case::CaseSummary;
-use crate::schema::compare::Timing;
-use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource};
-use crate::schema::status::RunStatus;
-use crate::schema::sweep::{SweepBest, SweepPoint, SweepReport};
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::chart::Chart;
+use pf_report::{charts, csv_rows, markdown};
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::case::CaseSummary;
+use pf_schema::compare::Timing;
+use pf_schema::diff::{DiffReport, DiffSide};
+use pf_schema::metadata::Metadata;
+use pf_schema::output::files::write_csv;
+use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource};
+use pf_schema::status::RunStatus;
+use pf_schema::sweep::{SweepBest, SweepPoint, SweepReport};
 
 /// Options of `pfbench sweep-rho`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct SweepArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepOptions {
     /// Scene file (JSON).
     pub scene: PathBuf,
     /// The values, `FROM:TO:STEP` (both ends included); for rho, by default 0.80:0.99:0.01.
-    #[arg(long, alias = "rho", value_parser = parse_grid)]
     pub values: Option<Grid>,
     /// The parameter swept, of the solver's last part (the accelerator if there is one).
-    #[arg(long, default_value = "rho")]
     pub param: String,
     /// The solver; the parameter is added to its spec.
-    #[arg(long, default_value = "chebyshev")]
     pub solver: String,
     /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain
     /// map's fixed-point residual; the same bound for every accelerator).
-    #[arg(long, value_parser = parse_stop_measure)]
     pub stop_on: Option<StopMeasureSpec>,
     /// Time steps per run (the mean is over these, after the warm-up).
-    #[arg(long, default_value_t = 80, value_parser = at_least_one)]
     pub steps: usize,
     /// Steps left out of the timing figures.
-    #[arg(long, default_value_t = 2)]
     pub warmup: usize,
     /// Trials per value, interleaved (every value once, then again, ...); the sweep's figure
     /// is the median over them.
-    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     pub repeat: usize,
     /// Threads, output directory, --force, --resume, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
-}
-
-/// What `sweep-rho` did.
-pub struct SweepOutcome {
-    /// The report.
-    pub report: SweepReport,
-    /// The result directory.
-    pub dir: PathBuf,
+    pub output: OutputOptions,
 }
 
 /// A sweep's point from its cases' summaries (the first trial's figures, every trial's
@@ -118,12 +107,18 @@ const DEFAULT_RHO: &str = "0.80:0.99:0.01";
 
 /// The case id of trial `k` of `name = value` (`rho-0.9250-r0`).
 fn point_id(name: &str, value: f64, k: usize) -> String {
-    crate::output::dir::path_safe(&format!("{name}-{value:.4}-r{k}"))
+    pf_schema::output::dir::path_safe(&format!("{name}-{value:.4}-r{k}"))
 }
 
-/// Runs `pfbench sweep-rho`.
-pub fn sweep_rho(args: &SweepArgs, registry: &Arc<Registry>) -> Result<SweepOutcome> {
-    let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
+/// `pfbench sweep-rho`: mean time per step against Chebyshev's rho (the paper's Figure 4)
+/// or another parameter of the solver's last part.
+pub struct SweepRho;
+
+/// The swept values with their solver specs.
+type Specs = Vec<(f64, String)>;
+
+/// The swept values with their solver specs, and the `rho=auto` spec (rho only).
+fn specs(args: &SweepOptions, registry: &Registry) -> Result<(Specs, Option<String>)> {
     let name = args.param.as_str();
     let values = match (&args.values, name) {
         (Some(Grid(v)), _) => v.clone(),
@@ -145,45 +140,128 @@ pub fn sweep_rho(args: &SweepArgs, registry: &Arc<Registry>) -> Result<SweepOutc
         "rho" => Some(with_rho_text(registry, &args.solver, "auto")?),
         _ => None,
     };
-    let mut setup = Setup::open(&args.output, &scene.name, "sweep-rho", registry, None)?;
-    let runs = RhoRuns {
-        scene: &args.scene,
-        steps: args.steps,
-        warmup: args.warmup,
-        threads: setup.threads,
-        overrides: SceneOverrides {
-            stop_measure: args.stop_on,
-            ..SceneOverrides::default()
+    Ok((specs, auto_spec))
+}
+
+impl Experiment for SweepRho {
+    type Options = SweepOptions;
+    type Report = SweepReport;
+
+    fn name(&self) -> &'static str {
+        "sweep-rho"
+    }
+
+    fn report_file(&self) -> &'static str {
+        "sweep.json"
+    }
+
+    fn output<'a>(&self, options: &'a mut SweepOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &SweepOptions, registry: &Registry) -> Result<String> {
+        let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
+        specs(args, registry)?;
+        Ok(scene.name)
+    }
+
+    fn plan(&self, args: &SweepOptions, context: &Context) -> Result<Planned> {
+        let (specs, auto_spec) = specs(args, &context.registry)?;
+        let name = args.param.as_str();
+        let runs = RhoRuns {
+            scene: &args.scene,
+            steps: args.steps,
+            warmup: args.warmup,
+            threads: context.threads,
+            overrides: SceneOverrides {
+                stop_measure: args.stop_on,
+                ..SceneOverrides::default()
+            },
+        };
+        let mut cases: Vec<Case> = Vec::new();
+        for k in 0..args.repeat {
+            for (v, spec) in &specs {
+                let case = runs.case(point_id(name, *v, k), format!("{name} = {v:.4}"), spec);
+                cases.push(case.with_repeat(k));
+            }
+            if let Some(auto) = &auto_spec {
+                let case = runs.case(format!("rho-auto-r{k}"), "rho = auto".into(), auto);
+                cases.push(case.with_repeat(k));
+            }
+        }
+        Ok(Plan::new("sweep-rho", cases).into())
+    }
+
+    fn collect(
+        &self,
+        args: &SweepOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<SweepReport> {
+        let (specs, _) = specs(args, &context.registry)?;
+        Ok(collect(args, &specs, results, &context.metadata))
+    }
+
+    fn metadata<'a>(&self, report: &'a SweepReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &SweepReport) -> String {
+        markdown::sweep::sweep_text(report)
+    }
+
+    fn charts(&self, report: &SweepReport) -> Vec<Chart> {
+        charts::sweep::sweep_charts(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &SweepReport) -> Result<usize> {
+        write_csv(&dir.join("sweep.csv"), csv_rows::sweep_rows(report))?;
+        Ok(1)
+    }
+
+    fn diff(&self, old: &SweepReport, new: &SweepReport) -> Option<DiffReport> {
+        let side = |r: &SweepReport| {
+            let points = r
+                .points
+                .iter()
+                .map(|p| keyed(r, p, format!("{:.4}", p.value)));
+            let auto = r.auto.iter().map(|p| keyed(r, p, "auto".to_string()));
+            Sides {
+                rows: points.chain(auto).collect(),
+                metadata: r.metadata.clone(),
+            }
+        };
+        Some(match_rows(&new.param, side(old), side(new)))
+    }
+}
+
+/// A point of a sweep as a diff row's side, its value printed as `setting`.
+fn keyed(report: &SweepReport, p: &SweepPoint, setting: String) -> Keyed {
+    let spread = p.timing.as_ref().map(|t| &t.mean_ms_per_step);
+    let (ms_per_step, ms_low, ms_high, trials) = timing(spread, p.figures.mean_ms_per_step);
+    let artifacts = p.message.iter().cloned().collect();
+    Keyed {
+        scene: report.scene_name.clone(),
+        solver: report.solver.clone(),
+        setting,
+        side: DiffSide {
+            ms_per_step,
+            ms_low,
+            ms_high,
+            trials,
+            outer_iterations_per_step: p.figures.outer_iterations_per_step,
+            steps_at_max_iterations: p.figures.steps_at_max_iterations,
+            density_error_mean: p.figures.density_error_mean,
+            artifacts,
         },
-    };
-    let mut cases: Vec<Case> = Vec::new();
-    for k in 0..args.repeat {
-        for (v, spec) in &specs {
-            let case = runs.case(point_id(name, *v, k), format!("{name} = {v:.4}"), spec);
-            cases.push(case.with_repeat(k));
-        }
-        if let Some(auto) = &auto_spec {
-            let case = runs.case(format!("rho-auto-r{k}"), "rho = auto".into(), auto);
-            cases.push(case.with_repeat(k));
-        }
     }
-    let results = setup.runner.run(&Plan::new("sweep-rho", cases))?;
-    if results.interrupted {
-        eprintln!("interrupted: writing the reports of the runs done");
-    }
-    let report = collect(args, &specs, &results, &setup);
-    publish::sweep(&setup.dir, &report)?;
-    Ok(SweepOutcome {
-        report,
-        dir: setup.dir,
-    })
 }
 
 fn collect(
-    args: &SweepArgs,
+    args: &SweepOptions,
     specs: &[(f64, String)],
     results: &Results,
-    setup: &Setup,
+    metadata: &Metadata,
 ) -> SweepReport {
     let name = args.param.as_str();
     let points: Vec<SweepPoint> = specs
@@ -213,7 +291,7 @@ fn collect(
     let first = results.done.first().map(|(_, s)| s);
     SweepReport {
         schema_version: SCHEMA_VERSION,
-        metadata: setup.metadata.clone(),
+        metadata: metadata.clone(),
         scene_name: first.map_or(String::new(), |s| s.scene_name.clone()),
         scene_file: args.scene.display().to_string(),
         fluid_particles: first.map_or(0, |s| s.fluid_particles),

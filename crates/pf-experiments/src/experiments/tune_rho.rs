@@ -2,63 +2,50 @@
 //! test step of the unaccelerated solver gives `rho_0 = ||e_K|| / ||e_K-1||`, then a
 //! golden-section search around it on mean ms per step, a plan per evaluation.
 
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
-use super::options::{OutputArgs, at_least_one};
+use super::options::OutputOptions;
 use super::rho::{Search, golden_section, unaccelerated, with_rho};
-use super::setup::Setup;
 use super::sweep_rho::{RhoRuns, point};
+use crate::execute::runner::{Results, Runner};
 use crate::execute::scene;
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::case::TaskOutput;
-use crate::schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
-use crate::schema::status::RunStatus;
-use crate::schema::sweep::TuneReport;
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::markdown;
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::case::TaskOutput;
+use pf_schema::metadata::Metadata;
+use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
+use pf_schema::status::RunStatus;
+use pf_schema::sweep::TuneReport;
 
 /// Options of `pfbench tune-rho`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct TuneArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TuneOptions {
     /// Scene file (JSON).
     pub scene: PathBuf,
     /// The Chebyshev-accelerated solver; rho is added to its spec.
-    #[arg(long, default_value = "chebyshev")]
     pub solver: String,
     /// Steps simulated (unaccelerated) before the test step.
-    #[arg(long, default_value_t = 10)]
     pub probe_steps: usize,
     /// Outer iterations of the unaccelerated test step.
-    #[arg(long, default_value_t = 30, value_parser = at_least_one)]
     pub probe_iterations: usize,
     /// Time steps per evaluation of the search.
-    #[arg(long, default_value_t = 20, value_parser = at_least_one)]
     pub steps: usize,
     /// Steps of each evaluation left out of its mean.
-    #[arg(long, default_value_t = 2)]
     pub warmup: usize,
     /// Runs the search may spend.
-    #[arg(long, default_value_t = 8, value_parser = at_least_one)]
     pub evaluations: usize,
     /// Threads, output directory, --force, --resume, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
-}
-
-/// What `tune-rho` did.
-pub struct TuneOutcome {
-    /// The report.
-    pub report: TuneReport,
-    /// The result directory.
-    pub dir: PathBuf,
+    pub output: OutputOptions,
 }
 
 /// The test step's last finite increment ratio.
-fn probe(args: &TuneArgs, setup: &mut Setup) -> Result<(f64, usize, String)> {
+fn probe(args: &TuneOptions, threads: usize, runner: &mut Runner) -> Result<(f64, usize, String)> {
     let base = unaccelerated(&args.solver);
     let source = SceneSource::File(args.scene.clone());
     let label = format!("test step of {base}");
@@ -68,12 +55,12 @@ fn probe(args: &TuneArgs, setup: &mut Setup) -> Result<(f64, usize, String)> {
         source,
         &base,
         args.probe_steps,
-        setup.threads,
+        threads,
     )
     .with_task(Task::Probe {
         iterations: args.probe_iterations,
     });
-    let results = setup.runner.run(&Plan::new("tune-rho", vec![case]))?;
+    let results = runner.run(&Plan::new("tune-rho", vec![case]))?;
     let Some(summary) = results.get("probe") else {
         bail!("interrupted during the test step");
     };
@@ -95,20 +82,19 @@ fn probe(args: &TuneArgs, setup: &mut Setup) -> Result<(f64, usize, String)> {
     Ok((ratio, summary.fluid_particles, base))
 }
 
-/// Runs `pfbench tune-rho`.
-pub fn tune_rho(args: &TuneArgs, registry: &Arc<Registry>) -> Result<TuneOutcome> {
-    with_rho(registry, &args.solver, 0.5)?;
+/// The search: the test step, then a golden-section search of one-case plans.
+fn search(args: &TuneOptions, context: &Context, runner: &mut Runner) -> Result<TuneReport> {
+    let registry = &context.registry;
     let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
-    let mut setup = Setup::open(&args.output, &scene.name, "tune-rho", registry, None)?;
     let started = Instant::now();
-    let (ratio, fluid_particles, probe_solver) = probe(args, &mut setup)?;
+    let (ratio, fluid_particles, probe_solver) = probe(args, context.threads, runner)?;
     let rho_0 = ratio.clamp(0.5, 0.995);
     let (lo, hi) = ((rho_0 - 0.1).max(0.5), (rho_0 + 0.05).min(0.995));
     let runs = RhoRuns {
         scene: &args.scene,
         steps: args.steps,
         warmup: args.warmup,
-        threads: setup.threads,
+        threads: context.threads,
         overrides: SceneOverrides::default(),
     };
     let mut evaluations = Vec::new();
@@ -116,7 +102,7 @@ pub fn tune_rho(args: &TuneArgs, registry: &Arc<Registry>) -> Result<TuneOutcome
         let spec = with_rho(registry, &args.solver, rho)?;
         let id = format!("eval-{}-rho-{rho:.6}", evaluations.len() + 1);
         let case = runs.case(id.clone(), format!("rho = {rho:.4}"), &spec);
-        let results = setup.runner.run(&Plan::new("tune-rho", vec![case]))?;
+        let results = runner.run(&Plan::new("tune-rho", vec![case]))?;
         let Some(summary) = results.get(&id) else {
             bail!("interrupted during the search");
         };
@@ -135,7 +121,7 @@ pub fn tune_rho(args: &TuneArgs, registry: &Arc<Registry>) -> Result<TuneOutcome
         .sum();
     let report = TuneReport {
         schema_version: SCHEMA_VERSION,
-        metadata: setup.metadata.clone(),
+        metadata: context.metadata.clone(),
         scene_name: scene.name.clone(),
         fluid_particles,
         solver: args.solver.clone(),
@@ -148,9 +134,58 @@ pub fn tune_rho(args: &TuneArgs, registry: &Arc<Registry>) -> Result<TuneOutcome
         stepping_s,
         total_s: started.elapsed().as_secs_f64(),
     };
-    publish::tune(&setup.dir, &report)?;
-    Ok(TuneOutcome {
-        report,
-        dir: setup.dir,
-    })
+    Ok(report)
+}
+
+/// `pfbench tune-rho`: rho chosen the paper's way, by a sequential search.
+pub struct TuneRho;
+
+impl Experiment for TuneRho {
+    type Options = TuneOptions;
+    type Report = TuneReport;
+
+    fn name(&self) -> &'static str {
+        "tune-rho"
+    }
+
+    fn report_file(&self) -> &'static str {
+        "tune.json"
+    }
+
+    fn output<'a>(&self, options: &'a mut TuneOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &TuneOptions, registry: &Registry) -> Result<String> {
+        with_rho(registry, &args.solver, 0.5)?;
+        Ok(scene::load(&SceneSource::File(args.scene.clone()))?.0.name)
+    }
+
+    fn plan(&self, _args: &TuneOptions, _context: &Context) -> Result<Planned> {
+        bail!(
+            "tune-rho plans each round of its search from the results of the one before, so \
+             it cannot be planned ahead; run it on one machine, or plan a sweep-rho"
+        )
+    }
+
+    fn collect(&self, _: &TuneOptions, _: &Context, _: &Results) -> Result<TuneReport> {
+        bail!("tune-rho is never planned, so there is no plan of it to collect")
+    }
+
+    fn run(
+        &self,
+        args: &TuneOptions,
+        context: &Context,
+        runner: &mut Runner,
+    ) -> Result<TuneReport> {
+        search(args, context, runner)
+    }
+
+    fn metadata<'a>(&self, report: &'a TuneReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &TuneReport) -> String {
+        markdown::sweep::tune_text(report)
+    }
 }

@@ -4,66 +4,55 @@
 //! difference, the first wave's arrival, and over the radii the observed order
 //! (docs/design.md §5.10).
 
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::Result;
 use pf_solvers::Registry;
 
 use super::compare::steps_for;
 use super::gauge_metrics::{ARRIVAL_RISE_M, arrival, interpolate, observed_order, rms_difference};
-use super::options::{OutputArgs, parse_positive, parse_seconds, split_specs};
-use super::setup::Setup;
+use super::options::{OutputOptions, split_specs};
 use super::spheric::{GAUGE_Z, GAUGES, Record, read_record};
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
-use crate::output::dir::path_safe;
-use crate::output::gauges_csv::{GAUGES_CSV, read_gauges};
-use crate::render::publish;
-use crate::schema::SCHEMA_VERSION;
-use crate::schema::plan::{Case, GaugeSpec, Plan, SceneOverrides, SceneSource, Task};
-use crate::schema::validation::{
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::chart::Chart;
+use pf_report::{charts, csv_rows, markdown};
+use pf_schema::SCHEMA_VERSION;
+use pf_schema::metadata::Metadata;
+use pf_schema::output::dir::path_safe;
+use pf_schema::output::files::write_csv;
+use pf_schema::output::gauges_csv::{GAUGES_CSV, read_gauges};
+use pf_schema::plan::{Case, GaugeSpec, Plan, SceneOverrides, SceneSource, Task};
+use pf_schema::validation::{
     GaugeError, MeasuredGauge, ObservedOrder, ValidationReport, ValidationRun,
 };
 
 /// Options of `pfbench validate`.
-#[derive(Clone, Debug, clap::Args)]
-pub struct ValidateArgs {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ValidateOptions {
     /// The scene file of SPHERIC test 2.
-    #[arg(default_value = "bench-scenes/validation/spheric_test2.json")]
     pub scene: PathBuf,
     /// The experiment's record (CSV: `t_s` and one column per gauge); default:
     /// `spheric_test2_kleefsman2005_exp.csv` in the scene's folder.
-    #[arg(long)]
     pub record: Option<PathBuf>,
     /// Solver specs, comma-separated.
-    #[arg(long, default_value = "diagonal,chebyshev")]
     pub solvers: String,
     /// Particle radii (m), comma-separated, for a resolution study; default: the scene's.
-    #[arg(long, value_delimiter = ',', value_parser = parse_positive)]
     pub radii: Vec<f64>,
     /// Simulated time from the gate's release (s).
-    #[arg(long, default_value_t = 6.0, value_parser = parse_seconds)]
     pub duration: f64,
     /// Threads, output directory, --force, --resume, --quiet.
-    #[command(flatten)]
-    pub output: OutputArgs,
-}
-
-/// What `validate` did: the report and where it went.
-pub struct ValidateOutcome {
-    /// The report.
-    pub report: ValidationReport,
-    /// The result directory.
-    pub dir: PathBuf,
+    pub output: OutputOptions,
 }
 
 /// The record's file name beside the scene, the default of `--record`.
 const RECORD_FILE: &str = "spheric_test2_kleefsman2005_exp.csv";
 
 /// `--record`, or the record beside the scene file.
-fn record_path(args: &ValidateArgs) -> PathBuf {
+fn record_path(args: &ValidateOptions) -> PathBuf {
     args.record
         .clone()
         .unwrap_or_else(|| args.scene.with_file_name(RECORD_FILE))
@@ -90,7 +79,7 @@ fn gauge_specs() -> Vec<GaugeSpec> {
 
 /// A case per (radius, solver), radius by radius, each to `duration`.
 fn plan(
-    args: &ValidateArgs,
+    args: &ValidateOptions,
     radii: &[f64],
     solvers: &[String],
     steps: usize,
@@ -122,10 +111,18 @@ fn plan(
     Plan::new("validate", cases)
 }
 
-/// Runs `pfbench validate`.
-pub fn validate(args: &ValidateArgs, registry: &Arc<Registry>) -> Result<ValidateOutcome> {
-    let record_file = record_path(args);
-    let record = read_record(&record_file)?;
+/// `pfbench validate`: SPHERIC test 2 against the experiment's water heights.
+pub struct Validate;
+
+/// What a validation runs: its solvers (checked in `registry`), radii and steps.
+struct Checked {
+    solvers: Vec<String>,
+    radii: Vec<f64>,
+    steps: usize,
+}
+
+fn checked(args: &ValidateOptions, registry: &Registry) -> Result<Checked> {
+    read_record(&record_path(args))?;
     let (scene, _) = scene::load(&SceneSource::File(args.scene.clone()))?;
     let solvers = split_specs(&args.solvers);
     check_specs(registry, "--solvers", &solvers)?;
@@ -134,42 +131,99 @@ pub fn validate(args: &ValidateArgs, registry: &Arc<Registry>) -> Result<Validat
         false => args.radii.clone(),
     };
     let steps = steps_for(args.duration, &scene.time_step)?;
-    let mut setup = Setup::open(&args.output, "validate", "spheric_test2", registry, None)?;
-    setup.runner.add_input(&record_file);
-    let plan = plan(args, &radii, &solvers, steps, setup.threads);
-    let results = setup.runner.run(&plan)?;
-    if results.interrupted {
-        eprintln!("interrupted: writing the report of the runs done");
+    Ok(Checked {
+        solvers,
+        radii,
+        steps,
+    })
+}
+
+impl Experiment for Validate {
+    type Options = ValidateOptions;
+    type Report = ValidationReport;
+
+    fn name(&self) -> &'static str {
+        "validate"
     }
-    let mut report = ValidationReport {
-        schema_version: SCHEMA_VERSION,
-        metadata: setup.metadata.clone(),
-        scene: args.scene.display().to_string(),
-        record: record_file.display().to_string(),
-        duration_s: args.duration,
-        arrival_rise_m: ARRIVAL_RISE_M,
-        sample_times: sample_times(args.duration),
-        gauges: Vec::new(),
-        runs: Vec::new(),
-        orders: Vec::new(),
-    };
-    report.gauges = measured_gauges(&record, args.duration, &report.sample_times);
-    for &radius in &radii {
-        for solver in &solvers {
-            let id = case_id(radius, solver);
-            if let Some(run) =
-                collect_run(&setup.dir, &id, solver, radius, &results, &record, &report)?
-            {
-                report.runs.push(run);
+
+    fn report_file(&self) -> &'static str {
+        "validate.json"
+    }
+
+    fn markdown_file(&self) -> Option<&'static str> {
+        Some("validate.md")
+    }
+
+    fn output<'a>(&self, options: &'a mut ValidateOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &ValidateOptions, registry: &Registry) -> Result<String> {
+        checked(args, registry)?;
+        Ok("spheric_test2".to_string())
+    }
+
+    fn plan(&self, args: &ValidateOptions, context: &Context) -> Result<Planned> {
+        let c = checked(args, &context.registry)?;
+        let plan = plan(args, &c.radii, &c.solvers, c.steps, context.threads);
+        Ok(Planned {
+            plan,
+            inputs: vec![record_path(args)],
+        })
+    }
+
+    fn collect(
+        &self,
+        args: &ValidateOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<ValidationReport> {
+        let c = checked(args, &context.registry)?;
+        let record_file = record_path(args);
+        let record = read_record(&record_file)?;
+        let mut report = ValidationReport {
+            schema_version: SCHEMA_VERSION,
+            metadata: context.metadata.clone(),
+            scene: args.scene.display().to_string(),
+            record: record_file.display().to_string(),
+            duration_s: args.duration,
+            arrival_rise_m: ARRIVAL_RISE_M,
+            sample_times: sample_times(args.duration),
+            gauges: Vec::new(),
+            runs: Vec::new(),
+            orders: Vec::new(),
+        };
+        report.gauges = measured_gauges(&record, args.duration, &report.sample_times);
+        for &radius in &c.radii {
+            for solver in &c.solvers {
+                let id = case_id(radius, solver);
+                if let Some(run) =
+                    collect_run(&context.dir, &id, solver, radius, results, &record, &report)?
+                {
+                    report.runs.push(run);
+                }
             }
         }
+        report.orders = orders(&report, &c.solvers);
+        Ok(report)
     }
-    report.orders = orders(&report, &solvers);
-    publish::validation(&setup.dir, &report)?;
-    Ok(ValidateOutcome {
-        report,
-        dir: setup.dir,
-    })
+
+    fn metadata<'a>(&self, report: &'a ValidationReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &ValidationReport) -> String {
+        markdown::validation::validation_markdown(report)
+    }
+
+    fn charts(&self, report: &ValidationReport) -> Vec<Chart> {
+        charts::validation::validation_charts(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &ValidationReport) -> Result<usize> {
+        write_csv(&dir.join("validate.csv"), csv_rows::validation_rows(report))?;
+        Ok(1)
+    }
 }
 
 /// The record up to `until`: its times and gauge `g`'s heights.

@@ -11,7 +11,7 @@ use pf_scenes::Scene;
 use pf_solvers::from_spec;
 
 /// A bench scene in `formulation` (`selection` or `centered`).
-pub fn scene(name: &str, formulation: &str) -> Scene {
+pub(crate) fn scene(name: &str, formulation: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../bench-scenes")
         .join(name);
@@ -24,7 +24,7 @@ pub fn scene(name: &str, formulation: &str) -> Scene {
 }
 
 /// The global system of `sim`'s current neighbourhoods at a 2 ms step.
-pub fn system_of(sim: &Stepper) -> GlobalSystem<'_> {
+pub(crate) fn system_of(sim: &Stepper) -> GlobalSystem<'_> {
     let s = sim.scheme();
     let h = 0.002;
     GlobalSystem::new(
@@ -39,7 +39,7 @@ pub fn system_of(sim: &Stepper) -> GlobalSystem<'_> {
 
 /// `spec`'s solver with its backend prepared on `system`, `positions` as both the start and
 /// the inertial target.
-pub fn prepared(spec: &str, system: &GlobalSystem, positions: &[Vec3]) -> Solver {
+pub(crate) fn prepared(spec: &str, system: &GlobalSystem, positions: &[Vec3]) -> Solver {
     let mut solver = from_spec(spec).unwrap();
     let context = PrepareContext::new(system, positions, positions);
     solver.backend_mut().prepare(&context).unwrap();
@@ -47,7 +47,7 @@ pub fn prepared(spec: &str, system: &GlobalSystem, positions: &[Vec3]) -> Solver
 }
 
 /// The bits of every fluid position, by particle id.
-pub fn position_bits(sim: &Stepper) -> Vec<u64> {
+pub(crate) fn position_bits(sim: &Stepper) -> Vec<u64> {
     let x = sim.fluid().positions_by_id();
     x.iter()
         .flat_map(|p| p.iter().map(|c| c.to_bits()))
@@ -56,7 +56,7 @@ pub fn position_bits(sim: &Stepper) -> Vec<u64> {
 
 /// One `jacobi-1` step of `scene` from its start: the step's record, the fastest fluid
 /// speed after it (m/s) and the bits of the positions.
-pub fn first_step(scene: &pf_scenes::Scene) -> (pf_core::StepRecord, f64, Vec<u64>) {
+pub(crate) fn first_step(scene: &pf_scenes::Scene) -> (pf_core::StepRecord, f64, Vec<u64>) {
     let mut sim = pf_scenes::World::build(scene)
         .unwrap()
         .into_stepper()
