@@ -3,34 +3,8 @@
 //! writes; lost cases are listed and redone; timings from two machines crown no winner.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-/// The workspace root: planned inputs must be relative paths below the working directory.
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn pfbench_in(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pfbench"))
-        .current_dir(cwd)
-        .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .envs(env.iter().copied())
-        .output()
-        .expect("pfbench runs")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use crate::common::{json, pfbench_in, root, text};
 
 /// A small compare: two solvers, two trials, a reference; `--out` last.
 fn compare_args(out: &Path) -> Vec<String> {

@@ -1,0 +1,121 @@
+//! Input errors across the commands: one line on stderr, no panic.
+
+use crate::common::{pfbench, scene, stderr};
+
+#[test]
+fn bad_input_gives_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(
+        &bad,
+        "{\n  \"name\": \"x\",\n  \"particle_radius\": -1,\n  \"fluid_blocks\": []\n}",
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    let out = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["run", bad.to_str().unwrap(), "--out", out],
+            "field 'particle_radius'",
+        ),
+        (
+            vec!["run", "/no/such/scene.json", "--out", out],
+            "/no/such/scene.json: cannot read",
+        ),
+        (
+            vec!["run", "--solver", "nope", "--out", out],
+            "valid solvers: diagonal",
+        ),
+        (vec!["run", "--steps", "0"], "must be at least 1"),
+    ];
+    for (args, expected) in cases {
+        let o = pfbench(&args);
+        assert!(!o.status.success(), "{args:?} should fail");
+        let e = stderr(&o);
+        assert!(e.contains(expected), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{e}");
+    }
+}
+
+#[test]
+fn experiment_commands_reject_bad_options_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let out = out.to_str().unwrap();
+    let small = scene("dam_break_small.json");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["compare", "--solvers", "cg,nope", "--out", out],
+            "--solvers 'nope'",
+        ),
+        (
+            vec!["compare", "--tau", "1e-3,0", "--out", out],
+            "not a positive number",
+        ),
+        (
+            vec!["sweep-rho", &small, "--rho", "0.9:1.0:0.05", "--out", out],
+            "bad value '1' for 'rho': must be auto, adaptive or lie in (0, 1)",
+        ),
+        (
+            vec!["sweep-rho", &small, "--param", "S", "--out", out],
+            "--values: give the values of S",
+        ),
+        (
+            vec![
+                "sweep-rho",
+                &small,
+                "--param",
+                "m",
+                "--values",
+                "1:2:1",
+                "--out",
+                out,
+            ],
+            "'chebyshev' has no parameter 'm'",
+        ),
+        (
+            vec!["sweep-rho", &small, "--solver", "cg", "--out", out],
+            "not Chebyshev-accelerated",
+        ),
+        (vec!["plot", out], "no table.json"),
+        (
+            vec!["convergence", "/no/such.json", "--step", "1", "--out", out],
+            "/no/such.json: cannot read",
+        ),
+    ];
+    for (args, expected) in cases {
+        let o = pfbench(&args);
+        assert!(!o.status.success(), "{args:?} should fail");
+        let e = stderr(&o);
+        assert!(e.contains(expected), "{args:?}: {e}");
+        let first = e.lines().next().unwrap_or_default();
+        assert!(
+            first.starts_with("error: ") && first.contains(expected),
+            "{e}"
+        );
+        assert!(!e.contains("panicked"), "{e}");
+    }
+}
+
+#[test]
+fn an_unwritable_output_directory_is_a_one_line_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let inside = file.join("out");
+    for command in [
+        &["run", "--steps", "1"][..],
+        &["compare", "--steps", "1"][..],
+    ] {
+        let mut args = command.to_vec();
+        args.extend(["--out", inside.to_str().unwrap(), "--quiet"]);
+        let o = pfbench(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let e = stderr(&o);
+        assert!(
+            e.starts_with("error: ") && e.contains("cannot create the output directory"),
+            "{e}"
+        );
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+    }
+}

@@ -1,0 +1,18 @@
+//! The `pfbench` command as a user runs it: outputs, their agreement, and input errors; one
+//! module per command over the helpers of [`common`], in one test binary (one link).
+
+mod common;
+
+mod compare;
+mod convergence;
+mod errors;
+mod interrupt;
+mod perf;
+mod plan_work_collect;
+mod reproduce_all;
+mod run;
+mod solvers;
+mod stability;
+mod sweep_rho;
+mod tune_rho;
+mod validate;
