@@ -316,3 +316,164 @@ fn a_case_claimed_by_another_process_is_left_to_it() {
     );
     assert!(!planned.join(format!("cases/{id}.lock")).exists());
 }
+
+/// Every experiment `pfbench plan` takes, on tiny settings, with its scenes given as files and
+/// without (compare's built-in small dam break; stability's and validate's default scene
+/// files): the plan has an inputs folder and runs nothing, and `work` then `collect`, from
+/// another working directory, write the report. perf is planned on a scene file only: its
+/// default is the five bench scenes up to 298k particles, not a tiny run.
+#[test]
+fn every_plannable_experiment_plans_works_and_collects_with_and_without_scene_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let small = "bench-scenes/dam_break_small.json";
+    let compare = [
+        "--solvers",
+        "jacobi-1",
+        "--steps",
+        "2",
+        "--warmup",
+        "0",
+        "--repeat",
+        "1",
+        "--tau",
+        "1e-2",
+    ];
+    let experiments: Vec<(&str, Vec<&str>, &str)> = vec![
+        (
+            "compare-builtin",
+            [&["compare"][..], &compare].concat(),
+            "table.json",
+        ),
+        (
+            "compare-file",
+            [&["compare", small][..], &compare].concat(),
+            "table.json",
+        ),
+        (
+            "sweep-rho-file",
+            vec![
+                "sweep-rho",
+                small,
+                "--values",
+                "0.9:0.9:0.1",
+                "--steps",
+                "2",
+                "--warmup",
+                "0",
+            ],
+            "sweep.json",
+        ),
+        (
+            "convergence-file",
+            vec![
+                "convergence",
+                small,
+                "--step",
+                "1",
+                "--iterations",
+                "2",
+                "--solvers",
+                "jacobi-1",
+                "--reference-iterations",
+                "20",
+            ],
+            "convergence.json",
+        ),
+        (
+            "stability-default-suite",
+            vec![
+                "stability",
+                "--solvers",
+                "diagonal",
+                "--formulations",
+                "selection",
+                "--steps",
+                "2",
+                "--no-grid",
+            ],
+            "stability.json",
+        ),
+        (
+            "stability-suite",
+            vec![
+                "stability",
+                "--suite",
+                "bench-scenes/stability",
+                "--solvers",
+                "diagonal",
+                "--formulations",
+                "selection",
+                "--steps",
+                "2",
+                "--no-grid",
+            ],
+            "stability.json",
+        ),
+        (
+            "perf-file",
+            vec![
+                "perf",
+                "--scenes",
+                "bench-scenes/hydrostatic_column.json",
+                "--threads",
+                "1",
+                "--steps",
+                "3",
+                "--passes",
+                "1",
+                "--extra-passes",
+                "0",
+                "--repeat",
+                "1",
+            ],
+            "perf.json",
+        ),
+        (
+            "validate-default-scene",
+            vec![
+                "validate",
+                "--solvers",
+                "diagonal",
+                "--radii",
+                "0.05",
+                "--duration",
+                "0.01",
+            ],
+            "validate.json",
+        ),
+        (
+            "validate-file",
+            vec![
+                "validate",
+                "bench-scenes/validation/spheric_test2.json",
+                "--solvers",
+                "diagonal",
+                "--radii",
+                "0.05",
+                "--duration",
+                "0.01",
+            ],
+            "validate.json",
+        ),
+    ];
+    for (name, args, report) in experiments {
+        let planned = tmp.path().join(name);
+        let dir = planned.display().to_string();
+        let mut plan = vec!["plan"];
+        plan.extend(&args);
+        // perf's --threads is its list of thread counts, given above.
+        if args[0] != "perf" {
+            plan.extend(["--threads", "1"]);
+        }
+        plan.extend(["--quiet", "--out", &dir]);
+        let o = pfbench_in(&root(), &plan, &[]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        assert!(planned.join("inputs").is_dir(), "{name}: no inputs folder");
+        assert!(!planned.join(report).exists(), "{name}: plan runs nothing");
+        let o = pfbench_in(tmp.path(), &["work", &dir, "-q"], &[]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        let o = pfbench_in(tmp.path(), &["collect", &dir], &[]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        assert!(planned.join(report).is_file(), "{name}: no {report}");
+    }
+}

@@ -10,15 +10,19 @@ use anyhow::{Context, Result, bail};
 /// The folder of an experiment directory that holds its inputs.
 pub const INPUTS: &str = "inputs";
 
-/// Copies every file of `files` (paths relative to the working directory, none leaving it)
-/// into `dir/inputs/` under the same path (with `.` and `..` resolved, and the folders the
-/// path names before a `..` created, so that the path as given finds the copy); returns the
-/// resolved paths, sorted and without repeats.
+/// Creates `dir/inputs/` (even for no files: a planned experiment's cases run from it, those
+/// of the built-in scenes too) and copies every file of `files` (paths relative to the working
+/// directory, none leaving it) into it under the same path (with `.` and `..` resolved, and
+/// the folders the path names before a `..` created, so that the path as given finds the
+/// copy); returns the resolved paths, sorted and without repeats.
 pub fn copy_inputs(dir: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut pairs: Vec<(PathBuf, &PathBuf)> = files
         .iter()
         .map(|f| Ok((normalized(f)?, f)))
         .collect::<Result<_>>()?;
+    let inputs = dir.join(INPUTS);
+    std::fs::create_dir_all(&inputs)
+        .with_context(|| format!("{}: cannot create", inputs.display()))?;
     pairs.sort();
     pairs.dedup();
     let (list, given): (Vec<PathBuf>, Vec<&PathBuf>) = pairs.into_iter().unzip();
@@ -93,6 +97,15 @@ mod tests {
             &dir.join(INPUTS).join("Cargo.toml"),
             &dir.join(INPUTS).join(&given)
         ));
+    }
+
+    /// With no input files (a built-in scene) the folder is there all the same.
+    #[test]
+    fn no_inputs_still_make_the_inputs_folder() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("exp");
+        assert!(copy_inputs(&dir, &[]).unwrap().is_empty());
+        assert!(dir.join(INPUTS).is_dir());
     }
 
     #[test]
