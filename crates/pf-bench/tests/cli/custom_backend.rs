@@ -5,26 +5,25 @@
 //! end in the same place), and `plan` / `work` / `collect` run it too. `cargo test` builds
 //! the examples beside the tests.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
+use super::common::{json, pfbench_in, root, stderr};
+
+/// The example binary, built by `cargo test` beside this test binary's folder.
 fn example() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     let debug = exe.parent().unwrap().parent().unwrap();
     debug.join("examples").join("custom_backend")
 }
 
+/// Runs the example with `args` from the workspace root.
 fn custom(args: &[&str]) -> Output {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     Command::new(example())
         .args(args)
-        .current_dir(root)
+        .current_dir(root())
         .output()
         .expect("the example binary (built by cargo test)")
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 const COMPARE: [&str; 10] = [
@@ -52,7 +51,7 @@ fn a_backend_from_outside_runs_through_compare_and_agrees_with_the_exact_solve()
         ]
         .concat(),
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", stderr(&o));
     let report = json(&out.join("table.json"));
     let runs = report["scenes"][0]["runs"].as_array().unwrap();
     let (diagonal, half) = (&runs[0], &runs[1]);
@@ -68,13 +67,13 @@ fn a_backend_from_outside_runs_through_compare_and_agrees_with_the_exact_solve()
     let deviation = |run: &serde_json::Value| run["final_deviation_d"].as_f64().unwrap();
     assert!((deviation(diagonal) - deviation(half)).abs() < 1e-6);
     // The built-in pfbench does not know it: the same command fails before anything runs.
-    let builtin = Command::new(env!("CARGO_BIN_EXE_pfbench"))
-        .args(COMPARE)
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .unwrap();
+    let builtin = pfbench_in(&root(), &COMPARE, &[]);
     assert!(!builtin.status.success());
-    assert!(String::from_utf8_lossy(&builtin.stderr).contains("half-jacobi"));
+    assert!(
+        stderr(&builtin).contains("half-jacobi"),
+        "{}",
+        stderr(&builtin)
+    );
 }
 
 #[test]
@@ -84,11 +83,11 @@ fn a_backend_from_outside_runs_through_plan_work_and_collect() {
     let d = dir.to_str().unwrap();
     let plan = [&["plan"][..], &COMPARE, &["--threads", "1", "--out", d]].concat();
     let o = custom(&plan);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", stderr(&o));
     let o = custom(&["work", d, "--quiet"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", stderr(&o));
     let o = custom(&["collect", d]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", stderr(&o));
     let report = json(&dir.join("table.json"));
     let specs: Vec<&str> = report["scenes"][0]["runs"]
         .as_array()
