@@ -1,8 +1,9 @@
 //! A comparison's charts, built from its report alone: per scene the ms per step of each
-//! solver, outer iterations and ms per step over simulated time, and accuracy against run
-//! time (a point per tau, the trials' range as error bars).
+//! solver (the median of the trials, a whisker over their range), outer iterations and ms
+//! per step over simulated time, and accuracy against run time (a point per tau, the
+//! trials' range as error bars).
 
-use super::super::chart::{Body, Chart, Series};
+use super::super::chart::{Bar, Body, Chart, Series};
 use crate::output::dir::path_safe;
 use crate::render::markdown::numbers::thousands;
 use crate::schema::compare::{CompareReport, RunResult, SceneResult};
@@ -14,15 +15,22 @@ pub fn compare_charts(report: &CompareReport) -> Vec<Chart> {
     let threads = report.metadata.threads;
     for scene in &report.scenes {
         charts.push(ms_chart(scene, threads));
-        charts.push(over_time_chart(scene, "outer_iterations", |r| {
+        // A whole run has thousands of steps: six raw per-step lines would hide each other,
+        // so it shows their running means.
+        let whole = report.duration_s.is_some();
+        charts.push(over_time_chart(scene, "outer_iterations", whole, |r| {
             let s = &r.series;
-            let k = s.outer_iterations.iter().map(|&k| k as f64);
-            s.time_s.iter().copied().zip(k).collect()
+            let k: Vec<f64> = s.outer_iterations.iter().map(|&k| k as f64).collect();
+            let half = if whole { SMOOTHING } else { 0 };
+            smoothed(&s.time_s, &k, half)
         }));
-        if report.duration_s.is_some() {
-            charts.push(over_time_chart(scene, "ms_per_step_over_time", |r| {
-                smoothed(&r.series.time_s, &r.series.total_ms, 5)
-            }));
+        if whole {
+            charts.push(over_time_chart(
+                scene,
+                "ms_per_step_over_time",
+                whole,
+                |r| smoothed(&r.series.time_s, &r.series.total_ms, SMOOTHING),
+            ));
         }
         charts.push(accuracy_chart(report, scene, "error_vs_time", |r| {
             Some(r.figures.density_error_mean)
@@ -43,6 +51,9 @@ pub fn compare_charts(report: &CompareReport) -> Vec<Chart> {
     charts
 }
 
+/// Steps either side of a step in the running means of a whole run's per-step figures.
+const SMOOTHING: usize = 5;
+
 /// `scene (N particles), tau = ...`
 fn what(scene: &SceneResult) -> String {
     format!(
@@ -53,17 +64,34 @@ fn what(scene: &SceneResult) -> String {
     )
 }
 
-/// The table's figure per solver, as bars.
+/// What a scene's timings rest on: the median of how many trials, the whiskers over their
+/// range (the most trials of a run of the scene).
+fn spread(scene: &SceneResult) -> String {
+    match scene.runs.iter().map(RunResult::trials).max().unwrap_or(1) {
+        1 => "one trial, no spread".to_string(),
+        n => format!("median of {n} trials, whiskers: their range"),
+    }
+}
+
+/// The table's figure per solver, as bars: the median of the trials, a whisker over their
+/// range.
 fn ms_chart(scene: &SceneResult, threads: usize) -> Chart {
     Chart {
         stem: format!("ms_per_step-{}", path_safe(&scene.name)),
         title: format!("Mean time per step: {}", what(scene)),
-        x_label: format!("solver ({threads} threads)"),
-        y_label: "mean wall time per step (ms; median of the trials)".into(),
+        x_label: format!("mean wall time per step (ms; bar: {})", spread(scene)),
+        y_label: format!("solver ({threads} threads)"),
         body: Body::Bars(
             scene
                 .table_runs()
-                .map(|r| (r.solver.spec.clone(), r.ms_per_step()))
+                .map(|r| Bar {
+                    label: r.solver.spec.clone(),
+                    value: r.ms_per_step(),
+                    whisker: r
+                        .timing
+                        .as_ref()
+                        .map(|t| (t.mean_ms_per_step.min, t.mean_ms_per_step.max)),
+                })
                 .collect(),
         ),
     }
@@ -79,33 +107,35 @@ fn smoothed(t: &[f64], v: &[f64], half: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// A per-step figure of the table's runs (first trial) against simulated time.
+/// A per-step figure of the table's runs (first trial) against simulated time;
+/// `running_mean`: the figure is a running mean (the title says so).
 fn over_time_chart(
     scene: &SceneResult,
     stem: &str,
+    running_mean: bool,
     points: impl Fn(&RunResult) -> Vec<(f64, f64)>,
 ) -> Chart {
     let (title, y_label) = match stem {
-        "outer_iterations" => ("Outer iterations per step", "outer iterations in the step"),
-        _ => (
-            "Time per step (running mean over 11 steps)",
-            "wall time per step (ms)",
+        "outer_iterations" => (
+            "Outer iterations per step",
+            "outer iterations in the step (count)",
         ),
+        _ => ("Time per step", "wall time per step (ms)"),
+    };
+    let mean = if running_mean {
+        format!(" (running mean over {} steps)", 2 * SMOOTHING + 1)
+    } else {
+        String::new()
     };
     Chart {
         stem: format!("{stem}-{}", path_safe(&scene.name)),
-        title: format!("{title}: {}", what(scene)),
+        title: format!("{title}{mean}: {}", what(scene)),
         x_label: "simulated time (s)".into(),
         y_label: y_label.into(),
         body: Body::Series {
             series: scene
                 .table_runs()
-                .map(|r| Series {
-                    name: r.solver.spec.clone(),
-                    points: points(r),
-                    line: true,
-                    x_bars: Vec::new(),
-                })
+                .map(|r| Series::line(r.solver.spec.clone(), points(r)))
                 .collect(),
             x_log: false,
             y_log: false,
@@ -129,7 +159,7 @@ fn accuracy_chart(
         ),
         ("error_p99_vs_time", _) => (
             "p99 density error vs. run time".to_string(),
-            "mean over steps of the 99th percentile (fraction of rho0)",
+            "99th percentile over the fluid, mean over steps (fraction of rho0)",
         ),
         (_, Some(c)) if c.converged() => (
             "Deviation from the converged reference vs. run time".to_string(),
@@ -165,13 +195,17 @@ fn accuracy_chart(
                         Some((m.min, m.max, *y))
                     })
                     .collect(),
+                y_bars: Vec::new(),
             }
         })
         .collect();
     Chart {
         stem: format!("{stem}-{}", path_safe(&scene.name)),
         title: format!("{title}: {}", scene.name),
-        x_label: "mean wall time per step (ms; a point per tau, bars: the trials' range)".into(),
+        x_label: format!(
+            "mean wall time per step (ms; a point per tau, {})",
+            spread(scene)
+        ),
         y_label: y_label.into(),
         body: Body::Series {
             series,

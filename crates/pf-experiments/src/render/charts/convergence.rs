@@ -19,15 +19,13 @@ pub fn convergence_charts(report: &ConvergenceReport) -> Vec<Chart> {
         report
             .curves
             .iter()
-            .map(|c| Series {
-                name: c.solver.spec.clone(),
-                points: c.points.iter().map(|p| (x(p), p.error_d)).collect(),
-                line: true,
-                x_bars: Vec::new(),
+            .map(|c| {
+                let points = c.points.iter().map(|p| (x(p), p.error_d)).collect();
+                Series::line(c.solver.spec.clone(), points)
             })
             .collect()
     };
-    let y_label = "max_j |X_j(k) - X*_j| / d".to_string();
+    let y_label = "error max_j |X_j(k) - X*_j| (d, the particle spacing)".to_string();
     vec![
         Chart {
             stem: "convergence".into(),
@@ -47,7 +45,7 @@ pub fn convergence_charts(report: &ConvergenceReport) -> Vec<Chart> {
         Chart {
             stem: "convergence_iterations".into(),
             title: format!("Error against outer iteration: {what}"),
-            x_label: "outer iteration k".into(),
+            x_label: "outer iteration k (count)".into(),
             y_label,
             body: Body::Series {
                 series: series(&|p| p.iteration as f64),

@@ -46,8 +46,8 @@ pub fn stability_charts(report: &StabilityReport) -> Vec<Chart> {
             "Stability: case x solver ({} threads)",
             report.metadata.threads
         ),
-        x_label: String::new(),
-        y_label: String::new(),
+        x_label: "solver".into(),
+        y_label: "case (formulation)".into(),
         body: Body::Matrix {
             rows,
             columns: report.solvers.clone(),
@@ -60,8 +60,8 @@ pub fn stability_charts(report: &StabilityReport) -> Vec<Chart> {
         charts.push(Chart {
             stem: "stability_chebyshev".into(),
             title: "Stability: accelerator parameters on the base case".into(),
-            x_label: String::new(),
-            y_label: String::new(),
+            x_label: "formulation".into(),
+            y_label: "accelerator and its parameters".into(),
             body: Body::Matrix {
                 cells: specs
                     .iter()

@@ -9,16 +9,9 @@ use crate::schema::validation::ValidationReport;
 pub fn validation_charts(report: &ValidationReport) -> Vec<Chart> {
     let mut radii: Vec<f64> = report.runs.iter().map(|r| r.particle_radius).collect();
     radii.dedup();
-    let series = |name: String, heights: &[f64]| Series {
-        name,
-        points: report
-            .sample_times
-            .iter()
-            .copied()
-            .zip(heights.iter().copied())
-            .collect(),
-        line: true,
-        x_bars: Vec::new(),
+    let series = |name: String, heights: &[f64]| {
+        let times = report.sample_times.iter().copied();
+        Series::line(name, times.zip(heights.iter().copied()).collect())
     };
     let mut charts = Vec::new();
     for radius in radii {
@@ -38,7 +31,7 @@ pub fn validation_charts(report: &ValidationReport) -> Vec<Chart> {
                     gauge.x,
                     1e3 * radius
                 ),
-                x_label: "time (s)".into(),
+                x_label: "time since the gate's release (s)".into(),
                 y_label: "water height (m)".into(),
                 body: Body::Series {
                     series: lines,
