@@ -128,7 +128,7 @@ criterion_group! {
 
 fn main() {
     // Criterion draws its charts with plotters; with ab_glyph text needs a registered font.
-    pf_report::font::register_font();
+    pf_report::register_font();
     stages();
     Criterion::default().configure_from_args().final_summary();
 }

@@ -95,11 +95,9 @@ fn json<T: serde::Serialize>(options: T) -> Value {
 impl Command {
     /// The experiment this command runs and its options, or none for the other commands.
     pub(crate) fn experiment(&self) -> Option<(&'static str, Value)> {
-        use pf_experiments::experiments::{
-            compare::CompareOptions as C, convergence::ConvergenceOptions as Cv,
-            perf::PerfOptions as P, stability::StabilityOptions as St,
-            sweep_rho::SweepOptions as Sw, tune_rho::TuneOptions as T,
-            validate::ValidateOptions as V,
+        use pf_experiments::{
+            CompareOptions as C, ConvergenceOptions as Cv, PerfOptions as P,
+            StabilityOptions as St, SweepOptions as Sw, TuneOptions as T, ValidateOptions as V,
         };
         Some(match self {
             Command::Compare(a) => ("compare", json(C::from(a.clone()))),

@@ -7,11 +7,11 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use pf_experiments::execute::work::{
+use pf_experiments::{Conducted, Mode, commands};
+use pf_experiments::{
     Selection, check_build, group_table, load_plan, missing, work, working_directory,
 };
-use pf_experiments::{Conducted, Mode, commands};
-use pf_schema::status::RunStatus;
+use pf_schema::RunStatus;
 
 use crate::args::work::WorkArgs;
 use crate::cli::{Cli, Command};
@@ -62,7 +62,7 @@ fn absolute(dir: &Path) -> Result<PathBuf> {
 }
 
 /// Makes `dir`'s working directory (its `inputs/`, for a planned experiment) the process's.
-fn enter(dir: &Path, plan: &pf_schema::plan::Plan) -> Result<()> {
+fn enter(dir: &Path, plan: &pf_schema::Plan) -> Result<()> {
     if let Some(wd) = working_directory(dir, plan) {
         std::env::set_current_dir(&wd)
             .with_context(|| format!("{}: cannot enter the inputs folder", wd.display()))?;

@@ -14,11 +14,12 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use clap::Parser;
-use pf_experiments::execute::interrupt::{catch_interrupt, interrupted};
-use pf_experiments::experiments::{single_run, snapshot};
 use pf_experiments::{Conducted, Env, Experiments, Mode, commands};
-use pf_report::markdown;
-use pf_schema::status::RunStatus;
+use pf_experiments::{RunOptions, run_single};
+use pf_experiments::{SnapshotOptions, snapshot};
+use pf_experiments::{catch_interrupt, interrupted};
+use pf_report::{diff_markdown, run_text};
+use pf_schema::RunStatus;
 use pf_solvers::Registry;
 
 use cli::{Cli, Command};
@@ -114,8 +115,8 @@ impl Pfbench {
             }
             Command::Run(args) => return self.run(args),
             Command::Snapshot(args) => {
-                let options = snapshot::SnapshotOptions::from(args.clone());
-                println!("wrote {}", snapshot::snapshot(&options)?.display());
+                let options = SnapshotOptions::from(args.clone());
+                println!("wrote {}", snapshot(&options)?.display());
             }
             Command::Solvers => solvers::print(&self.env.registry),
             Command::Plan { experiment } => return self.plan(experiment),
@@ -129,7 +130,7 @@ impl Pfbench {
     /// `pfbench diff`: the table; 3 when `--fail-above` finds a row slower beyond its noise.
     fn diffed(&self, args: &args::diff::DiffArgs) -> Result<ExitCode> {
         let report = commands::diff(&self.experiments, &args.old, &args.new)?;
-        print!("{}", markdown::diff::diff_markdown(&report));
+        print!("{}", diff_markdown(&report));
         let Some(share) = args.fail_above else {
             return Ok(ExitCode::SUCCESS);
         };
@@ -157,11 +158,11 @@ impl Pfbench {
     /// `pfbench run`: 0 when completed, 130 when interrupted, 2 when it diverged, 1 (an
     /// error) when the solver failed.
     fn run(&self, args: &args::single_run::RunArgs) -> Result<ExitCode> {
-        let options = single_run::RunOptions::from(args.clone());
-        let done = single_run::run(&options, &self.env.registry)?;
+        let options = RunOptions::from(args.clone());
+        let done = run_single(&options, &self.env.registry)?;
         let s = &done.summary;
         if !options.output.quiet {
-            print!("{}", markdown::run::run_text(s, &done.dir));
+            print!("{}", run_text(s, &done.dir));
         }
         if let Some(m) = &s.message {
             if s.status == RunStatus::Failed {

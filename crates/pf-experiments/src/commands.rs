@@ -6,9 +6,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, Result, anyhow, bail};
-use pf_report::chart::write_chart;
-use pf_report::report_page::{ReportReader, write_reports};
-use pf_schema::diff::DiffReport;
+use pf_report::write_chart;
+use pf_report::{ReportReader, write_reports};
+use pf_schema::DiffReport;
 
 use crate::conduct::{AnyExperiment, Conducted, Env, Mode};
 use crate::execute::work::{check_build, load_plan};

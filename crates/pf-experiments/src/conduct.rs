@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context as _, Result, anyhow, bail};
-use pf_report::report_page::{ReportContent, write_report_page};
-use pf_schema::diff::DiffReport;
-use pf_schema::metadata::Metadata;
-use pf_schema::output::files::write_json;
-use pf_schema::plan::PlanOrigin;
-use pf_schema::read::read;
+use pf_report::{ReportContent, write_report_page};
+use pf_schema::DiffReport;
+use pf_schema::Metadata;
+use pf_schema::PlanOrigin;
+use pf_schema::read;
+use pf_schema::write_json;
 use pf_solvers::Registry;
 use serde_json::Value;
 

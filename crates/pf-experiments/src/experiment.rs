@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::Result;
-use pf_report::chart::Chart;
-use pf_schema::diff::DiffReport;
-use pf_schema::metadata::Metadata;
-use pf_schema::plan::Plan;
+use pf_report::Chart;
+use pf_schema::DiffReport;
+use pf_schema::Metadata;
+use pf_schema::Plan;
 use pf_solvers::Registry;
 use serde::Serialize;
 use serde::de::DeserializeOwned;

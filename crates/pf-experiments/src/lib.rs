@@ -12,12 +12,34 @@
 //! experiment.
 
 pub mod commands;
-pub mod conduct;
-pub mod execute;
-pub mod experiment;
-pub mod experiments;
-pub mod list;
+mod conduct;
+mod execute;
+mod experiment;
+mod experiments;
+mod list;
 
 pub use conduct::{AnyExperiment, Conducted, Env, Mode};
 pub use experiment::{Context, Experiment, Planned};
 pub use list::Experiments;
+
+pub use execute::interrupt::{catch_interrupt, interrupted};
+pub use execute::runner::{Results, Runner, case_dir};
+pub use execute::work::{
+    Selection, check_build, group_table, load_plan, missing, parse_shard, work, working_directory,
+};
+pub use experiments::compare::CompareOptions;
+pub use experiments::convergence::ConvergenceOptions;
+pub use experiments::defaults::PAPER_SOLVERS;
+pub use experiments::diff::{Keyed, Sides, match_rows};
+pub use experiments::options::{
+    BoundOptions, Grid, OutputOptions, Repeats, Taus, at_least_one, parse_formulation, parse_grid,
+    parse_positive, parse_relaxation, parse_repeats, parse_seconds, parse_share,
+    parse_stop_measure, parse_taus, parse_time_step,
+};
+pub use experiments::perf::PerfOptions;
+pub use experiments::single_run::{RunOptions, run_single};
+pub use experiments::snapshot::{SnapshotOptions, snapshot};
+pub use experiments::stability::{STABILITY_SOLVERS, StabilityOptions};
+pub use experiments::sweep_rho::SweepOptions;
+pub use experiments::tune_rho::TuneOptions;
+pub use experiments::validate::ValidateOptions;

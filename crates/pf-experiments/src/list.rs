@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use anyhow::{Result, anyhow};
-use pf_report::report_page::{ReportContent, ReportReader};
+use pf_report::{ReportContent, ReportReader};
 
 use crate::conduct::AnyExperiment;
 use crate::experiment::Experiment;

@@ -6,10 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use pf_experiments::execute::runner::{Runner, case_dir};
-use pf_schema::plan::{Case, Plan, SceneSource};
-use pf_schema::read::read;
-use pf_schema::status::RunStatus;
+use pf_experiments::{Runner, case_dir};
+use pf_schema::RunStatus;
+use pf_schema::read;
+use pf_schema::{Case, Plan, SceneSource};
 use pf_solvers::Registry;
 
 fn scene() -> SceneSource {
@@ -115,7 +115,7 @@ fn a_case_made_by_another_build_is_rerun() {
         serde_json::from_slice(&summary_bytes(dir.path(), "ok")).unwrap();
     assert_eq!(
         rerun["metadata"]["commit"],
-        pf_schema::metadata::Metadata::collect(1).commit
+        pf_schema::Metadata::collect(1).commit
     );
     assert_eq!(results.get("ok").unwrap().status, RunStatus::Completed);
     // Only that case: the others are this build's.
@@ -130,7 +130,7 @@ fn a_case_made_by_another_build_is_rerun() {
         serde_json::from_slice(&summary_bytes(dir.path(), "ok")).unwrap();
     assert_eq!(
         rerun["metadata"]["rustflags"],
-        pf_schema::metadata::Metadata::collect(1).rustflags
+        pf_schema::Metadata::collect(1).rustflags
     );
 }
 

@@ -1,8 +1,8 @@
 //! Reading reports back: a newer schema is refused naming the file, a malformed one names
 //! the line, column and field.
 
-use pf_schema::read::from_text;
-use pf_schema::sweep::SweepReport;
+use pf_schema::SweepReport;
+use pf_schema::from_text;
 
 #[test]
 fn a_report_from_a_newer_schema_is_refused_with_its_file() {

@@ -6,14 +6,14 @@ use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::Result;
-use pf_experiments::execute::runner::Results;
-use pf_experiments::execute::work::{Selection, load_plan, work};
-use pf_experiments::experiments::diff::{Keyed, Sides, match_rows};
-use pf_experiments::experiments::options::OutputOptions;
+use pf_experiments::OutputOptions;
+use pf_experiments::Results;
 use pf_experiments::{Conducted, Context, Env, Experiment, Experiments, Mode, Planned, commands};
-use pf_schema::diff::{DiffReport, DiffSide};
-use pf_schema::metadata::Metadata;
-use pf_schema::plan::{Case, Plan, SceneSource};
+use pf_experiments::{Keyed, Sides, match_rows};
+use pf_experiments::{Selection, load_plan, work};
+use pf_schema::Metadata;
+use pf_schema::{Case, Plan, SceneSource};
+use pf_schema::{DiffReport, DiffSide};
 use pf_solvers::Registry;
 use serde::{Deserialize, Serialize};
 

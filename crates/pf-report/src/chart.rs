@@ -22,24 +22,24 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::charts::axes::{log_label, log_ticks, padded, plain_log_labels, short};
 use super::font::register_font;
-use pf_schema::output::files::{rename_into_place, temporary_beside, write_atomic};
+use pf_schema::{rename_into_place, temporary_beside, write_atomic};
 
 /// The font family of every chart's text (the embedded DejaVu Sans).
-pub const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Size of a title (pixels); a title too wide for it shrinks down to [`TITLE_MIN_SIZE`].
-pub const TITLE_SIZE: u32 = 22;
+pub(crate) const TITLE_SIZE: u32 = 22;
 /// The smallest title size; a title too wide for it is wrapped into lines.
-pub const TITLE_MIN_SIZE: u32 = 17;
+pub(crate) const TITLE_MIN_SIZE: u32 = 17;
 /// Size of an axis description (its label, with the unit); a long one shrinks to fit.
-pub const AXIS_SIZE: u32 = 16;
+pub(crate) const AXIS_SIZE: u32 = 16;
 /// Size of tick labels, bar values, matrix text and legend entries.
-pub const TICK_SIZE: u32 = 14;
+pub(crate) const TICK_SIZE: u32 = 14;
 /// The empty border around every chart, and the gap between its parts (pixels).
-pub const MARGIN: u32 = 16;
+pub(crate) const MARGIN: u32 = 16;
 /// Width of a series chart.
-pub const CHART_WIDTH: u32 = 960;
+pub(crate) const CHART_WIDTH: u32 = 960;
 /// Height of a series or bar chart's body: the plotting area and its axes.
-pub const BODY_HEIGHT: u32 = 520;
+pub(crate) const BODY_HEIGHT: u32 = 520;
 /// The smallest width of a matrix chart.
 const MATRIX_MIN_WIDTH: u32 = 640;
 /// Height of the x axis' labels and description below the plotting area.
@@ -47,22 +47,22 @@ const X_LABEL_AREA: u32 = 52;
 /// Width of the y axis' labels and description left of a series chart's plotting area.
 const Y_LABEL_AREA: u32 = 84;
 /// Width of a line (one pixel for dense series, see [`DENSE_SERIES`]).
-pub const LINE_WIDTH: u32 = 2;
+pub(crate) const LINE_WIDTH: u32 = 2;
 /// Radius of a point marker.
-pub const MARKER_RADIUS: u32 = 4;
+pub(crate) const MARKER_RADIUS: u32 = 4;
 /// Width of a whisker or error bar; its caps reach [`CAP`] pixels either side.
-pub const WHISKER_WIDTH: u32 = 2;
+pub(crate) const WHISKER_WIDTH: u32 = 2;
 /// Half the length of a whisker's cap (pixels).
-pub const CAP: i32 = 5;
+pub(crate) const CAP: i32 = 5;
 /// The major grid lines (at labelled ticks).
-pub const GRID: RGBColor = RGBColor(210, 210, 210);
+pub(crate) const GRID: RGBColor = RGBColor(210, 210, 210);
 /// Minor grid lines between two major ones on a linear axis (a log axis has one at each
 /// multiple 1-9 of a power of ten).
 const LIGHT_LINES: usize = 4;
 /// The minor grid lines.
-pub const MINOR_GRID: RGBColor = RGBColor(238, 238, 238);
+pub(crate) const MINOR_GRID: RGBColor = RGBColor(238, 238, 238);
 /// The whiskers of bars (drawn over the bar's colour).
-pub const WHISKER: RGBColor = RGBColor(40, 40, 40);
+pub(crate) const WHISKER: RGBColor = RGBColor(40, 40, 40);
 /// Length of a legend entry's swatch, and the gaps around it (pixels).
 const SWATCH: u32 = 28;
 const SWATCH_GAP: u32 = 6;
@@ -168,7 +168,7 @@ pub struct Chart {
 
 /// A colour per series, distinct on white and for the common colour-vision deficiencies
 /// (Okabe-Ito, then greys).
-pub fn colour(k: usize) -> RGBColor {
+pub(crate) fn colour(k: usize) -> RGBColor {
     const PALETTE: [RGBColor; 8] = [
         RGBColor(0, 114, 178),
         RGBColor(213, 94, 0),
@@ -183,12 +183,12 @@ pub fn colour(k: usize) -> RGBColor {
 }
 
 /// The charts' font at `size` pixels, black.
-pub fn font(size: u32) -> TextStyle<'static> {
+pub(crate) fn font(size: u32) -> TextStyle<'static> {
     (FONT, size).into_font().color(&BLACK)
 }
 
 /// The width of `text` in the charts' font at `size` (pixels), as plotters lays it out.
-pub fn text_width(text: &str, size: u32) -> u32 {
+pub(crate) fn text_width(text: &str, size: u32) -> u32 {
     register_font();
     (FONT, size)
         .into_font()
@@ -197,13 +197,13 @@ pub fn text_width(text: &str, size: u32) -> u32 {
 }
 
 /// The height of a line of text at `size` (pixels).
-pub fn line_height(size: u32) -> u32 {
+pub(crate) fn line_height(size: u32) -> u32 {
     size * 5 / 4 + 2
 }
 
 /// The largest size from `size` down to `min` at which `text` is at most `width` wide
 /// (`min` when none is).
-pub fn fit_size(text: &str, width: u32, size: u32, min: u32) -> u32 {
+pub(crate) fn fit_size(text: &str, width: u32, size: u32, min: u32) -> u32 {
     (min..=size)
         .rev()
         .find(|&s| text_width(text, s) <= width)
@@ -212,7 +212,7 @@ pub fn fit_size(text: &str, width: u32, size: u32, min: u32) -> u32 {
 
 /// `text` in lines at most `width` wide at `size`, broken after spaces and after any of
 /// `breaks` (a word wider than `width` gets a line of its own).
-pub fn wrap(text: &str, size: u32, width: u32, breaks: &[char]) -> Vec<String> {
+pub(crate) fn wrap(text: &str, size: u32, width: u32, breaks: &[char]) -> Vec<String> {
     let mut words = Vec::new();
     let mut word = String::new();
     for c in text.chars() {
@@ -402,7 +402,7 @@ fn matrix_layout(chart: &Chart) -> Option<MatrixLayout> {
 }
 
 /// The size of `chart`'s canvas: its body's, with room for the title and the legend.
-pub fn chart_size(chart: &Chart) -> (u32, u32) {
+pub(crate) fn chart_size(chart: &Chart) -> (u32, u32) {
     Layout::of(&visible(chart)).size
 }
 
@@ -480,7 +480,10 @@ fn visible(chart: &Chart) -> Chart {
 }
 
 /// Draws `chart` onto `area` (of [`chart_size`]): title, body, legend.
-pub fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Chart) -> Result<()> {
+pub(crate) fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+) -> Result<()> {
     register_font();
     let chart = visible(chart);
     let layout = Layout::of(&chart);

@@ -3,13 +3,13 @@
 
 use serde::Serialize;
 
-use pf_schema::compare::{CompareReport, RunResult, SceneResult};
-use pf_schema::convergence::ConvergenceReport;
-use pf_schema::perf::PerfReport;
-use pf_schema::stability::{StabilityReport, StabilityResult};
-use pf_schema::status::RunStatus;
-use pf_schema::sweep::{SweepPoint, SweepReport};
-use pf_schema::validation::ValidationReport;
+use pf_schema::ConvergenceReport;
+use pf_schema::PerfReport;
+use pf_schema::RunStatus;
+use pf_schema::ValidationReport;
+use pf_schema::{CompareReport, RunResult, SceneResult};
+use pf_schema::{StabilityReport, StabilityResult};
+use pf_schema::{SweepPoint, SweepReport};
 
 /// A row of `table.csv`: one run of a comparison with every figure and the metadata.
 #[derive(Serialize)]
@@ -233,7 +233,7 @@ pub struct StabilityRow<'a> {
     case: &'a str,
     formulation: &'a str,
     solver: &'a str,
-    verdict: pf_schema::stability::Verdict,
+    verdict: pf_schema::StabilityVerdict,
     reason: &'a str,
     steps: usize,
     first_diverged_step: Option<usize>,

@@ -4,10 +4,10 @@
 
 use pulldown_cmark::{Options, Parser, html};
 
-use pf_schema::metadata::Metadata;
+use pf_schema::Metadata;
 
 /// A plot on the page: its file stem and its SVG text.
-pub struct InlinePlot {
+pub(crate) struct InlinePlot {
     /// File stem (`<stem>.svg` and `<stem>.png` sit beside the page).
     pub stem: String,
     /// The SVG document.
@@ -15,7 +15,7 @@ pub struct InlinePlot {
 }
 
 /// Everything one page shows.
-pub struct Page<'a> {
+pub(crate) struct Page<'a> {
     /// The page's heading (the experiment and its directory).
     pub title: String,
     /// How the report was made; none for reports that carry none.
@@ -31,7 +31,7 @@ pub struct Page<'a> {
 }
 
 /// `text` with `& < > " '` escaped for HTML text and attribute values.
-pub fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -47,7 +47,7 @@ pub fn escape(text: &str) -> String {
 }
 
 /// Markdown (with GitHub tables) as HTML.
-pub fn markdown_html(markdown: &str) -> String {
+pub(crate) fn markdown_html(markdown: &str) -> String {
     let mut out = String::new();
     html::push_html(&mut out, Parser::new_ext(markdown, Options::ENABLE_TABLES));
     out
@@ -127,7 +127,7 @@ fn files_html(files: &[String]) -> String {
 }
 
 /// The whole page.
-pub fn page_html(page: &Page) -> String {
+pub(crate) fn page_html(page: &Page) -> String {
     let title = escape(&page.title);
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>pfbench: {title}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{title}</h1>\n{}<section id=\"report\">\n{}</section>\n{}{}{}</body>\n</html>\n",

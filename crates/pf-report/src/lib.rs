@@ -1,11 +1,33 @@
 //! Rendering (docs/design.md §7): reports into Markdown, CSV, charts and HTML pages. Reads only the
 //! schema; knows nothing of how the figures were measured.
 
-pub mod chart;
-pub mod charts;
-pub mod csv_rows;
-pub mod font;
-pub mod html;
-pub mod markdown;
-pub mod media;
-pub mod report_page;
+mod chart;
+mod charts;
+mod csv_rows;
+mod font;
+mod html;
+mod markdown;
+mod media;
+mod report_page;
+
+pub use chart::{Chart, write_chart};
+pub use charts::compare::compare_charts;
+pub use charts::convergence::convergence_charts;
+pub use charts::stability::stability_charts;
+pub use charts::sweep::sweep_charts;
+pub use charts::validation::validation_charts;
+pub use csv_rows::{
+    convergence_rows, perf_rows, stability_rows, sweep_rows, table_rows, validation_rows,
+};
+pub use font::register_font;
+pub use markdown::compare::{table_markdown, table1_markdown};
+pub use markdown::convergence::convergence_markdown;
+pub use markdown::diff::diff_markdown;
+pub use markdown::perf::perf_markdown;
+pub use markdown::run::run_text;
+pub use markdown::stability::{matrix_markdown, stability_markdown};
+pub use markdown::sweep::{sweep_text, tune_text};
+pub use markdown::validation::validation_markdown;
+pub use media::frames::{Frame, FrameFormat, frame_path, read_frame};
+pub use media::picture::{Framing, Gif, Picture, View, framing_of, render_png};
+pub use report_page::{ReportContent, ReportReader, write_report_page, write_reports};

@@ -8,11 +8,11 @@ use anyhow::{Result, bail};
 
 use super::chart::{Chart, write_chart};
 use super::html::{InlinePlot, Page, page_html};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::files::{read_text, write_atomic};
+use pf_schema::Metadata;
+use pf_schema::{read_text, write_atomic};
 
 /// The page's name in every result directory.
-pub const INDEX_HTML: &str = "index.html";
+pub(crate) const INDEX_HTML: &str = "index.html";
 
 /// The notes of a directory written before reports were JSON (and of `results/` itself).
 const README: &str = "README.md";
@@ -179,7 +179,7 @@ fn is_result_dir(dir: &Path, reports: &dyn ReportReader) -> bool {
 
 /// Every result directory under `root` (itself included), depth first in name order; the
 /// per-case folders (`cases/`, `runs/`, `frames/`, `pictures/`) are not searched.
-pub fn result_dirs(root: &Path, reports: &dyn ReportReader) -> Result<Vec<PathBuf>> {
+pub(crate) fn result_dirs(root: &Path, reports: &dyn ReportReader) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     if is_result_dir(root, reports) {
         found.push(root.to_path_buf());
@@ -201,7 +201,7 @@ pub fn result_dirs(root: &Path, reports: &dyn ReportReader) -> Result<Vec<PathBu
 
 /// Writes the page of every result directory below `root` and `root/index.html`: the
 /// README.md of `root`, if any, then a link to each page; returns the pages written.
-pub fn write_report_tree(root: &Path, reports: &dyn ReportReader) -> Result<Vec<PathBuf>> {
+pub(crate) fn write_report_tree(root: &Path, reports: &dyn ReportReader) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let mut links = String::from("\n## Pages\n\n");
     for dir in result_dirs(root, reports)? {

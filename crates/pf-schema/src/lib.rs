@@ -1,23 +1,52 @@
 //! pf-schema: the results schema (docs/design.md §7): every file an experiment writes and reads back,
 //! as typed serde structs read and written by the same types. Nothing here runs anything.
 
-pub mod case;
-pub mod compare;
-pub mod convergence;
-pub mod diff;
-pub mod figures;
-pub mod metadata;
-pub mod output;
-pub mod perf;
-pub mod plan;
-pub mod read;
-pub mod real;
-pub mod spread;
-pub mod stability;
-pub mod status;
-pub mod steps;
-pub mod sweep;
-pub mod validation;
+mod case;
+mod compare;
+mod convergence;
+mod diff;
+mod figures;
+mod metadata;
+mod output;
+mod perf;
+mod plan;
+mod read;
+mod real;
+mod spread;
+mod stability;
+mod status;
+mod steps;
+mod sweep;
+mod validation;
 
 /// The version written into every report, summary and plan; readers accept it and older.
 pub const SCHEMA_VERSION: u32 = 1;
+
+pub use case::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
+pub use compare::{
+    BlowUp, Bounds, CompareReport, Phase, Ranking, ReferenceConvergence, RunResult, SceneResult,
+    StepSeries, Timing,
+};
+pub use convergence::{ConvergenceReport, Curve, FixedPoint};
+pub use diff::{DiffReport, DiffRow, DiffSide, Verdict as DiffVerdict};
+pub use figures::{RunFigures, mean, median};
+pub use metadata::{MachineState, Metadata, distinct, peak_rss_mib};
+pub use output::dir::{create_result_dir, path_safe, scratch_dir};
+pub use output::files::{
+    read_positions, read_text, rename_into_place, temporary_beside, write_atomic, write_csv,
+    write_json, write_positions,
+};
+pub use output::gauges_csv::{GAUGES_CSV, GaugesCsv, read_gauges};
+pub use output::inputs::{INPUTS, copy_inputs};
+pub use output::steps_csv::{StepsCsv, read_steps};
+pub use perf::{PerfFailure, PerfReport, PerfRow};
+pub use plan::{Case, GaugeSpec, Plan, PlanOrigin, SceneOverrides, SceneSource, Stop, Task};
+pub use read::{from_text, read};
+pub use spread::Spread;
+pub use stability::{
+    CaseInfo, StabilityBounds, StabilityReport, StabilityResult, Verdict as StabilityVerdict, find,
+};
+pub use status::{RunStatus, StepOutcome};
+pub use steps::StepRow;
+pub use sweep::{SweepBest, SweepPoint, SweepReport, TuneReport};
+pub use validation::{GaugeError, MeasuredGauge, ObservedOrder, ValidationReport, ValidationRun};

@@ -71,41 +71,41 @@ impl<'de> Deserialize<'de> for Real {
 }
 
 /// Writes an `f64` field.
-pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+pub(crate) fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
     Real(*v).serialize(s)
 }
 
 /// Reads an `f64` field.
-pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Real::deserialize(d).map(|r| r.0)
 }
 
 /// `#[serde(with = "real::option")]` for `Option<f64>`: `null` is none.
-pub mod option {
+pub(crate) mod option {
     use super::*;
 
     /// Writes an `Option<f64>` field.
-    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
         v.map(Real).serialize(s)
     }
 
     /// Reads an `Option<f64>` field.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
         Option::<Real>::deserialize(d).map(|o| o.map(|r| r.0))
     }
 }
 
 /// `#[serde(with = "real::vec")]` for `Vec<f64>`.
-pub mod vec {
+pub(crate) mod vec {
     use super::*;
 
     /// Writes a `Vec<f64>` field.
-    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
         s.collect_seq(v.iter().map(|&x| Real(x)))
     }
 
     /// Reads a `Vec<f64>` field.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
         Vec::<Real>::deserialize(d).map(|v| v.into_iter().map(|r| r.0).collect())
     }
 }

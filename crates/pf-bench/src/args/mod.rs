@@ -19,19 +19,23 @@ mod prelude {
     pub(super) use std::path::PathBuf;
 
     pub(super) use super::output::{BoundArgs, OutputArgs};
-    pub(super) use pf_experiments::experiments::compare::CompareOptions;
-    pub(super) use pf_experiments::experiments::convergence::ConvergenceOptions;
-    pub(super) use pf_experiments::experiments::defaults::PAPER_SOLVERS;
-    pub(super) use pf_experiments::experiments::options::*;
-    pub(super) use pf_experiments::experiments::perf::PerfOptions;
-    pub(super) use pf_experiments::experiments::single_run::RunOptions;
-    pub(super) use pf_experiments::experiments::snapshot::SnapshotOptions;
-    pub(super) use pf_experiments::experiments::stability::{STABILITY_SOLVERS, StabilityOptions};
-    pub(super) use pf_experiments::experiments::sweep_rho::SweepOptions;
-    pub(super) use pf_experiments::experiments::tune_rho::TuneOptions;
-    pub(super) use pf_experiments::experiments::validate::ValidateOptions;
-    pub(super) use pf_report::media::frames::FrameFormat;
-    pub(super) use pf_report::media::picture::View;
+    pub(super) use pf_experiments::CompareOptions;
+    pub(super) use pf_experiments::ConvergenceOptions;
+    pub(super) use pf_experiments::PAPER_SOLVERS;
+    pub(super) use pf_experiments::PerfOptions;
+    pub(super) use pf_experiments::RunOptions;
+    pub(super) use pf_experiments::SnapshotOptions;
+    pub(super) use pf_experiments::SweepOptions;
+    pub(super) use pf_experiments::TuneOptions;
+    pub(super) use pf_experiments::ValidateOptions;
+    pub(super) use pf_experiments::{
+        BoundOptions, Grid, OutputOptions, Repeats, Taus, at_least_one, parse_formulation,
+        parse_grid, parse_positive, parse_relaxation, parse_repeats, parse_seconds, parse_share,
+        parse_stop_measure, parse_taus, parse_time_step,
+    };
+    pub(super) use pf_experiments::{STABILITY_SOLVERS, StabilityOptions};
+    pub(super) use pf_report::FrameFormat;
+    pub(super) use pf_report::View;
     pub(super) use pf_scenes::format::{
         FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec,
     };

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use pf_experiments::execute::work::parse_shard;
+use pf_experiments::parse_shard;
 
 /// Options of `pfbench work`.
 #[derive(clap::Args)]

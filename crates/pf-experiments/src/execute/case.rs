@@ -16,23 +16,23 @@ use super::progress::step_bar;
 use super::scene;
 use super::simulate::{Outcome, simulate};
 use super::solver::build_solver;
+use pf_schema::RunFigures;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::case::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
-use pf_schema::figures::RunFigures;
-use pf_schema::metadata::{MachineState, Metadata, peak_rss_mib};
-use pf_schema::output::files::{read_positions, write_positions};
-use pf_schema::output::steps_csv::StepsCsv;
-use pf_schema::plan::{Case, Stop, Task};
-use pf_schema::status::RunStatus;
-use pf_schema::steps::StepRow;
+use pf_schema::StepRow;
+use pf_schema::StepsCsv;
+use pf_schema::{Case, Stop, Task};
+use pf_schema::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
+use pf_schema::{MachineState, Metadata, peak_rss_mib};
+use pf_schema::{read_positions, write_positions};
 
 /// The file of a `Simulate` case's final positions, by particle id.
-pub const FINAL_POSITIONS: &str = "final_positions.bin";
+pub(crate) const FINAL_POSITIONS: &str = "final_positions.bin";
 /// The file of a `FixedPoint` case's fixed point (displacements, in the stepper's order).
-pub const FIXED_POINT: &str = "fixed_point.bin";
+pub(crate) const FIXED_POINT: &str = "fixed_point.bin";
 
 /// Where and how a case runs.
-pub struct Env<'a> {
+pub(crate) struct Env<'a> {
     /// The registry its solver spec resolves in.
     pub registry: &'a pf_solvers::Registry,
     /// The directory it writes into.
@@ -96,7 +96,7 @@ fn start(case: &Case, env: &Env) -> Result<Start> {
 
 /// Runs `case` in `env`; a solver failure or divergence is a summary with that status, an
 /// error is a case that could not run at all.
-pub fn execute(case: &Case, env: &Env, observer: &mut dyn Observer) -> Result<CaseSummary> {
+pub(crate) fn execute(case: &Case, env: &Env, observer: &mut dyn Observer) -> Result<CaseSummary> {
     let machine = MachineState::start();
     let (info, mut solver) = build_solver(env.registry, &case.solver)?;
     let mut lead = match &case.task {
@@ -376,7 +376,7 @@ fn summary(
 }
 
 /// The summary of a case that could not run: `why` in its message.
-pub fn failed_summary(case: &Case, why: String, threads: usize) -> CaseSummary {
+pub(crate) fn failed_summary(case: &Case, why: String, threads: usize) -> CaseSummary {
     CaseSummary {
         schema_version: SCHEMA_VERSION,
         case: Some(case.clone()),

@@ -9,11 +9,11 @@ use pf_core::gauge::Gauge;
 use pf_core::{CubicSpline, StepRecord, Stepper};
 
 use super::observer::Observer;
-use pf_schema::output::gauges_csv::{GAUGES_CSV, GaugesCsv};
-use pf_schema::plan::GaugeSpec;
+use pf_schema::GaugeSpec;
+use pf_schema::{GAUGES_CSV, GaugesCsv};
 
 /// Reads the gauges after each step, then hands the step to `inner`.
-pub struct GaugeLog<'a> {
+pub(crate) struct GaugeLog<'a> {
     inner: &'a mut dyn Observer,
     specs: Vec<GaugeSpec>,
     gauges: Vec<Gauge>,
@@ -23,7 +23,11 @@ pub struct GaugeLog<'a> {
 
 impl<'a> GaugeLog<'a> {
     /// Writes `dir/gauges.csv` for `specs`, passing every event on to `inner`.
-    pub fn create(dir: &Path, specs: &[GaugeSpec], inner: &'a mut dyn Observer) -> Result<Self> {
+    pub(crate) fn create(
+        dir: &Path,
+        specs: &[GaugeSpec],
+        inner: &'a mut dyn Observer,
+    ) -> Result<Self> {
         let names: Vec<String> = specs.iter().map(|g| g.name.clone()).collect();
         Ok(Self {
             inner,

@@ -7,10 +7,10 @@
 
 use std::collections::BTreeMap;
 
-use pf_schema::plan::{Case, Plan, Stop};
+use pf_schema::{Case, Plan, Stop};
 
 /// One group: indices into the plan's cases, in plan order.
-pub type Group = Vec<usize>;
+pub(crate) type Group = Vec<usize>;
 
 /// What the cases of one group share: the case with its solver, trial, threads, pass count,
 /// needs and names blanked.
@@ -42,7 +42,7 @@ fn root(parent: &mut [usize], mut k: usize) -> usize {
 }
 
 /// The plan's groups, ordered by their first case.
-pub fn groups(plan: &Plan) -> Vec<Group> {
+pub(crate) fn groups(plan: &Plan) -> Vec<Group> {
     let n = plan.cases.len();
     let mut parent: Vec<usize> = (0..n).collect();
     let mut first_of_key: BTreeMap<String, usize> = BTreeMap::new();
@@ -77,7 +77,7 @@ pub fn groups(plan: &Plan) -> Vec<Group> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pf_schema::plan::SceneSource;
+    use pf_schema::SceneSource;
 
     fn case(id: &str, solver: &str, tau: f64, repeat: usize) -> Case {
         Case::simulate(id.into(), id.into(), SceneSource::Builtin, solver, 5, 1)

@@ -1,16 +1,16 @@
 //! Running cases (docs/design.md §7): the step loop, one case alone from its description,
 //! and the runner that takes a plan's cases in order with progress, Ctrl-C and failures.
 
-pub mod case;
-pub mod gauge_log;
-pub mod groups;
-pub mod interrupt;
-pub mod observer;
-pub mod pause;
-pub mod progress;
-pub mod recorder;
-pub mod runner;
-pub mod scene;
-pub mod simulate;
-pub mod solver;
-pub mod work;
+pub(crate) mod case;
+pub(crate) mod gauge_log;
+pub(crate) mod groups;
+pub(crate) mod interrupt;
+pub(crate) mod observer;
+pub(crate) mod pause;
+pub(crate) mod progress;
+pub(crate) mod recorder;
+pub(crate) mod runner;
+pub(crate) mod scene;
+pub(crate) mod simulate;
+pub(crate) mod solver;
+pub(crate) mod work;

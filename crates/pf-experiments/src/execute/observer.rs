@@ -5,7 +5,7 @@ use anyhow::Result;
 use pf_core::{StepRecord, Stepper};
 
 /// What a case may watch besides its own outputs (`pfbench run` writes frames and a GIF).
-pub trait Observer {
+pub(crate) trait Observer {
     /// The start state is built.
     fn built(&mut self, _stepper: &Stepper, _build_s: f64) -> Result<()> {
         Ok(())
@@ -18,6 +18,6 @@ pub trait Observer {
 }
 
 /// Watches nothing.
-pub struct NoObserver;
+pub(crate) struct NoObserver;
 
 impl Observer for NoObserver {}

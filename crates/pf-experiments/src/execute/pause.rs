@@ -9,7 +9,7 @@ use std::time::Duration;
 use super::interrupt::interrupted;
 
 /// The environment variable that names the pause file.
-pub const PAUSE_FILE_VARIABLE: &str = "PFBENCH_PAUSE_FILE";
+pub(crate) const PAUSE_FILE_VARIABLE: &str = "PFBENCH_PAUSE_FILE";
 
 /// How often a paused run looks at the file again.
 const POLL: Duration = Duration::from_millis(500);
@@ -25,7 +25,7 @@ fn pause_file() -> Option<&'static PathBuf> {
 }
 
 /// Waits while the pause file exists (returns at once without one, or on Ctrl-C).
-pub fn wait_while_paused() {
+pub(crate) fn wait_while_paused() {
     let Some(file) = pause_file() else { return };
     while file.exists() && !interrupted() {
         std::thread::sleep(POLL);

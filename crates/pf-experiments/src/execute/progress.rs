@@ -7,7 +7,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 /// A progress bar over `steps` steps on stderr (hidden when `quiet` or stderr is not a
 /// terminal); its message is set by the caller.
-pub fn step_bar(steps: usize, quiet: bool) -> ProgressBar {
+pub(crate) fn step_bar(steps: usize, quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }

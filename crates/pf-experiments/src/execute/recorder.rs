@@ -7,12 +7,12 @@ use anyhow::{Context, Result};
 use pf_core::{StepRecord, Stepper, Vec3};
 
 use crate::execute::observer::Observer;
-use pf_report::media::frames::{Frame, FrameFormat, frame_path};
-use pf_report::media::picture::{Framing, Gif, Picture, View, framing_of};
+use pf_report::{Frame, FrameFormat, frame_path};
+use pf_report::{Framing, Gif, Picture, View, framing_of};
 
 /// Which frames and GIF to write.
 #[derive(Clone, Copy, Debug)]
-pub struct RecordOptions {
+pub(crate) struct RecordOptions {
     /// A frame every this many steps (none: no frames).
     pub frames: Option<usize>,
     /// The frames' file format.
@@ -24,7 +24,7 @@ pub struct RecordOptions {
 }
 
 /// Writes frames and the GIF of a run into its directory.
-pub struct Recorder<'a> {
+pub(crate) struct Recorder<'a> {
     options: RecordOptions,
     dir: &'a Path,
     gif_path: &'a Path,
@@ -35,7 +35,12 @@ pub struct Recorder<'a> {
 
 impl<'a> Recorder<'a> {
     /// A recorder writing into `dir` (frames/ and the GIF at `gif_path`), titled `title`.
-    pub fn new(options: RecordOptions, dir: &'a Path, gif_path: &'a Path, title: &str) -> Self {
+    pub(crate) fn new(
+        options: RecordOptions,
+        dir: &'a Path,
+        gif_path: &'a Path,
+        title: &str,
+    ) -> Self {
         Self {
             options,
             dir,

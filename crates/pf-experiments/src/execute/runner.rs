@@ -17,15 +17,15 @@ use pf_solvers::Registry;
 use super::case::{Env, execute, failed_summary};
 use super::interrupt::interrupted;
 use super::observer::NoObserver;
-use pf_schema::case::CaseSummary;
-use pf_schema::output::files::write_json;
-use pf_schema::output::inputs::copy_inputs;
-use pf_schema::plan::{Case, Plan, PlanOrigin, SceneSource};
-use pf_schema::read::read;
-use pf_schema::status::RunStatus;
+use pf_schema::CaseSummary;
+use pf_schema::RunStatus;
+use pf_schema::copy_inputs;
+use pf_schema::read;
+use pf_schema::write_json;
+use pf_schema::{Case, Plan, PlanOrigin, SceneSource};
 
 /// The file that marks a case complete.
-pub const SUMMARY: &str = "summary.json";
+pub(crate) const SUMMARY: &str = "summary.json";
 
 /// The result directory of case `id` in the experiment directory `dir`.
 pub fn case_dir(dir: &Path, id: &str) -> PathBuf {
@@ -34,7 +34,7 @@ pub fn case_dir(dir: &Path, id: &str) -> PathBuf {
 
 /// The summary of a complete case whose description is `case`, made by this build, if
 /// there is one.
-pub fn complete(dir: &Path, case: &Case) -> Option<CaseSummary> {
+pub(crate) fn complete(dir: &Path, case: &Case) -> Option<CaseSummary> {
     described(dir, case).filter(|s| s.metadata.is_this_build())
 }
 
@@ -459,7 +459,7 @@ fn describe(s: &CaseSummary) -> String {
 }
 
 /// The first few of `ids`, joined, with how many more there are.
-pub fn abbreviated(ids: &[&str]) -> String {
+pub(crate) fn abbreviated(ids: &[&str]) -> String {
     match ids.len() {
         0..=5 => ids.join(", "),
         n => format!("{} and {} more", ids[..5].join(", "), n - 5),

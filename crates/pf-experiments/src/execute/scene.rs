@@ -4,13 +4,14 @@
 use anyhow::Result;
 use pf_scenes::Scene;
 
-use pf_schema::plan::SceneSource;
+use pf_schema::SceneSource;
 
 /// The scene used when none is given (about 5,000 fluid particles).
-pub const DEFAULT_SCENE: &str = include_str!("../../../../bench-scenes/dam_break_small.json");
+pub(crate) const DEFAULT_SCENE: &str =
+    include_str!("../../../../bench-scenes/dam_break_small.json");
 
 /// Parses the built-in small dam break.
-pub fn default_scene() -> Result<Scene> {
+pub(crate) fn default_scene() -> Result<Scene> {
     Ok(pf_scenes::parse(
         DEFAULT_SCENE,
         "<built-in dam_break_small>",
@@ -18,7 +19,7 @@ pub fn default_scene() -> Result<Scene> {
 }
 
 /// Loads and validates the scene of `source`; also returns its file as reports name it.
-pub fn load(source: &SceneSource) -> Result<(Scene, Option<String>)> {
+pub(crate) fn load(source: &SceneSource) -> Result<(Scene, Option<String>)> {
     match source {
         SceneSource::Builtin => Ok((default_scene()?, None)),
         SceneSource::File(p) => Ok((pf_scenes::load(p)?, Some(p.display().to_string()))),

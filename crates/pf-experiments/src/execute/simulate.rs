@@ -7,7 +7,7 @@ use pf_core::{Solver, StepRecord, StepStatus, Stepper};
 
 use super::interrupt::interrupted;
 use super::pause::wait_while_paused;
-use pf_schema::status::RunStatus;
+use pf_schema::RunStatus;
 
 /// Why a diverged step ended the run.
 fn divergence_message(r: &StepRecord) -> String {
@@ -27,10 +27,8 @@ fn divergence_message(r: &StepRecord) -> String {
     }
 }
 
-/// The records of a run and how it ended.
-pub struct Outcome {
-    /// One record per step done.
-    pub records: Vec<StepRecord>,
+/// How a run ended.
+pub(crate) struct Outcome {
     /// How it ended.
     pub status: RunStatus,
     /// Why it stopped early, for the report.
@@ -40,7 +38,7 @@ pub struct Outcome {
 /// Advances `stepper` by up to `steps` steps with `solver`, each in `pool`, stopping early
 /// once the simulated time reaches `until` (s); `after_step` sees each record and the state
 /// after it (its errors end the run with that error).
-pub fn simulate(
+pub(crate) fn simulate(
     stepper: &mut Stepper,
     solver: &mut Solver,
     steps: usize,
@@ -48,8 +46,7 @@ pub fn simulate(
     pool: &rayon::ThreadPool,
     mut after_step: impl FnMut(&StepRecord, &Stepper) -> Result<()>,
 ) -> Result<Outcome> {
-    let mut records = Vec::with_capacity(steps);
-    for _ in 0..steps {
+    for done in 0..steps {
         // A relative margin keeps a duration that is a whole number of steps from rounding
         // into one more step.
         if until.is_some_and(|t| stepper.time() >= t * (1.0 - 1e-12)) {
@@ -59,10 +56,8 @@ pub fn simulate(
         if interrupted() {
             return Ok(Outcome {
                 message: Some(format!(
-                    "interrupted (Ctrl-C) after {} of {steps} steps",
-                    records.len()
+                    "interrupted (Ctrl-C) after {done} of {steps} steps"
                 )),
-                records,
                 status: RunStatus::Interrupted,
             });
         }
@@ -70,7 +65,6 @@ pub fn simulate(
             Ok(r) => r,
             Err(e) => {
                 return Ok(Outcome {
-                    records,
                     status: RunStatus::Failed,
                     message: Some(format!("step {}: {e}", stepper.steps() + 1)),
                 });
@@ -78,17 +72,14 @@ pub fn simulate(
         };
         after_step(&record, stepper)?;
         let diverged = record.diverged().then(|| divergence_message(&record));
-        records.push(record);
         if diverged.is_some() {
             return Ok(Outcome {
-                records,
                 status: RunStatus::Diverged,
                 message: diverged,
             });
         }
     }
     Ok(Outcome {
-        records,
         status: RunStatus::Completed,
         message: None,
     })

@@ -5,11 +5,11 @@ use anyhow::{Context, Result};
 use pf_core::Solver;
 use pf_solvers::Registry;
 
-use pf_schema::case::SolverInfo;
+use pf_schema::SolverInfo;
 
 /// Parses and builds `spec` from `registry`, keeping its resolved parameters for the
 /// reports.
-pub fn build_solver(registry: &Registry, spec: &str) -> Result<(SolverInfo, Solver)> {
+pub(crate) fn build_solver(registry: &Registry, spec: &str) -> Result<(SolverInfo, Solver)> {
     let resolved = registry.resolve(spec).context("--solver")?;
     let solver = registry.build(spec).context("--solver")?;
     let params = |p: &pf_solvers::spec::Part| {
@@ -36,7 +36,7 @@ pub fn build_solver(registry: &Registry, spec: &str) -> Result<(SolverInfo, Solv
 }
 
 /// Checks that every spec builds from `registry`, naming the option in the error.
-pub fn check_specs<'a>(
+pub(crate) fn check_specs<'a>(
     registry: &Registry,
     option: &str,
     specs: impl IntoIterator<Item = &'a String>,

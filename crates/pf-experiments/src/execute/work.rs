@@ -12,10 +12,10 @@ use pf_solvers::Registry;
 
 use super::groups::{Group, groups};
 use super::runner::{Results, Runner, abbreviated, complete};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::inputs::INPUTS;
-use pf_schema::plan::{Case, Plan};
-use pf_schema::read::read;
+use pf_schema::INPUTS;
+use pf_schema::Metadata;
+use pf_schema::read;
+use pf_schema::{Case, Plan};
 
 /// Which cases of the plan to run.
 #[derive(Clone, Debug, Default)]

@@ -5,14 +5,14 @@
 use pf_core::Vec3;
 use pf_scenes::Scene;
 
-use pf_schema::steps::StepRow;
+use pf_schema::StepRow;
 
 /// How many times the characteristic speed a blow-up is.
-pub const BLOW_UP_FACTOR: f64 = 10.0;
+pub(crate) const BLOW_UP_FACTOR: f64 = 10.0;
 
 /// The scene's characteristic speed: its fastest block plus free fall over its height
 /// (the container's, else 1 m); at least 1 m/s.
-pub fn characteristic_speed(scene: &Scene) -> f64 {
+pub(crate) fn characteristic_speed(scene: &Scene) -> f64 {
     let g = Vec3::from(scene.gravity).norm();
     let height = scene.container.map_or(1.0, |c| c.max[1] - c.min[1]);
     let block = scene
@@ -24,7 +24,7 @@ pub fn characteristic_speed(scene: &Scene) -> f64 {
 }
 
 /// The first step faster than `limit` (m/s): its number and speed.
-pub fn first_blow_up(rows: &[StepRow], limit: f64) -> Option<(usize, f64)> {
+pub(crate) fn first_blow_up(rows: &[StepRow], limit: f64) -> Option<(usize, f64)> {
     rows.iter()
         .find(|r| r.max_speed_m_s > limit)
         .map(|r| (r.step, r.max_speed_m_s))

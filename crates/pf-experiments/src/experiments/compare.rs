@@ -23,22 +23,22 @@ use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::chart::Chart;
-use pf_report::{charts, csv_rows, markdown};
+use pf_report::Chart;
+use pf_report::{compare_charts, table_markdown, table_rows, table1_markdown};
+use pf_schema::CaseSummary;
+use pf_schema::Metadata;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::case::CaseSummary;
-use pf_schema::compare::{
+use pf_schema::StepRow;
+use pf_schema::path_safe;
+use pf_schema::read_positions;
+use pf_schema::read_steps;
+use pf_schema::write_csv;
+use pf_schema::{
     BlowUp, Bounds, CompareReport, ReferenceConvergence, RunResult, SceneResult, StepSeries, Timing,
 };
-use pf_schema::diff::{DiffReport, DiffSide};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::dir::path_safe;
-use pf_schema::output::files::read_positions;
-use pf_schema::output::files::write_csv;
-use pf_schema::output::steps_csv::read_steps;
-use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource, Stop, Task};
-use pf_schema::status::RunStatus;
-use pf_schema::steps::StepRow;
+use pf_schema::{Case, Plan, SceneOverrides, SceneSource, Stop, Task};
+use pf_schema::{DiffReport, DiffSide};
 
 /// Options of `pfbench compare`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -154,7 +154,7 @@ fn overrides(args: &CompareOptions) -> SceneOverrides {
 
 /// The most steps a run of `duration` seconds can take under `time_step` (the case stops
 /// at the duration itself).
-pub fn steps_for(duration: f64, time_step: &TimeStepSpec) -> Result<usize> {
+pub(crate) fn steps_for(duration: f64, time_step: &TimeStepSpec) -> Result<usize> {
     let r = time_step.resolved();
     let Some(h) = r.fixed.or(r.min) else {
         bail!("--duration: the time step has neither a fixed size nor a minimum");
@@ -228,7 +228,7 @@ fn plan(
 
 /// `pfbench compare`: every solver of a list on every scene from the same start state under
 /// the same stop rule, judged against a reference run (the paper's Table 1).
-pub struct Compare;
+pub(crate) struct Compare;
 
 /// The solver specs of `--solvers`, checked in `registry`, with the reference's.
 fn solvers(args: &CompareOptions, registry: &Registry) -> Result<Vec<String>> {
@@ -314,19 +314,19 @@ impl Experiment for Compare {
     }
 
     fn markdown(&self, report: &CompareReport) -> String {
-        markdown::compare::table_markdown(report)
+        table_markdown(report)
     }
 
     fn printed(&self, report: &CompareReport) -> String {
-        markdown::compare::table1_markdown(report)
+        table1_markdown(report)
     }
 
     fn charts(&self, report: &CompareReport) -> Vec<Chart> {
-        charts::compare::compare_charts(report)
+        compare_charts(report)
     }
 
     fn write_csv(&self, dir: &Path, report: &CompareReport) -> Result<usize> {
-        write_csv(&dir.join("table.csv"), csv_rows::table_rows(report))?;
+        write_csv(&dir.join("table.csv"), table_rows(report))?;
         Ok(1)
     }
 
@@ -464,9 +464,9 @@ fn reference_convergence(tau: f64, rows: &[StepRow]) -> ReferenceConvergence {
         steps: rows.len(),
         steps_at_max_iterations: rows
             .iter()
-            .filter(|r| r.status == pf_schema::status::StepOutcome::MaxIterations)
+            .filter(|r| r.status == pf_schema::StepOutcome::MaxIterations)
             .count(),
-        last_increment_median_d: pf_schema::figures::median(increments.clone()),
+        last_increment_median_d: pf_schema::median(increments.clone()),
         last_increment_max_d: increments.iter().copied().fold(0.0, f64::max),
     }
 }
@@ -529,12 +529,12 @@ struct Against<'a> {
 }
 
 /// The solver of a case that failed before its spec was resolved: the spec alone.
-fn unresolved(summary: &CaseSummary) -> pf_schema::case::SolverInfo {
+fn unresolved(summary: &CaseSummary) -> pf_schema::SolverInfo {
     let spec = summary
         .case
         .as_ref()
         .map_or(String::new(), |c| c.solver.clone());
-    pf_schema::case::SolverInfo {
+    pf_schema::SolverInfo {
         backend: spec.clone(),
         spec,
         backend_params: Default::default(),

@@ -18,15 +18,15 @@ use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::chart::Chart;
-use pf_report::{charts, csv_rows, markdown};
+use pf_report::Chart;
+use pf_report::{convergence_charts, convergence_markdown, convergence_rows};
+use pf_schema::Metadata;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::case::TaskOutput;
-use pf_schema::convergence::{ConvergenceReport, Curve, FixedPoint};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::dir::path_safe;
-use pf_schema::output::files::write_csv;
-use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
+use pf_schema::TaskOutput;
+use pf_schema::path_safe;
+use pf_schema::write_csv;
+use pf_schema::{Case, Plan, SceneOverrides, SceneSource, Task};
+use pf_schema::{ConvergenceReport, Curve, FixedPoint};
 
 /// Options of `pfbench convergence`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -88,7 +88,7 @@ fn plan(args: &ConvergenceOptions, reference: &str, solvers: &[String], threads:
 }
 
 /// `pfbench convergence`: error against run time inside one time step, per solver.
-pub struct Convergence;
+pub(crate) struct Convergence;
 
 /// The scene, the solvers and the reference solver of `args`, checked in `registry`.
 fn checked(args: &ConvergenceOptions, registry: &Registry) -> Result<(Scene, Vec<String>, String)> {
@@ -196,7 +196,7 @@ impl Experiment for Convergence {
     }
 
     fn markdown(&self, report: &ConvergenceReport) -> String {
-        markdown::convergence::convergence_markdown(report)
+        convergence_markdown(report)
     }
 
     fn printed(&self, _report: &ConvergenceReport) -> String {
@@ -204,14 +204,11 @@ impl Experiment for Convergence {
     }
 
     fn charts(&self, report: &ConvergenceReport) -> Vec<Chart> {
-        charts::convergence::convergence_charts(report)
+        convergence_charts(report)
     }
 
     fn write_csv(&self, dir: &Path, report: &ConvergenceReport) -> Result<usize> {
-        write_csv(
-            &dir.join("convergence.csv"),
-            csv_rows::convergence_rows(report),
-        )?;
+        write_csv(&dir.join("convergence.csv"), convergence_rows(report))?;
         Ok(1)
     }
 }

@@ -7,7 +7,7 @@ pub const PAPER_SOLVERS: &str = "cg-1,cg,ldlt,jacobi-1,jacobi,chebyshev";
 
 /// The solver used when neither `--solver` nor the scene names one: the exact diagonal solve
 /// for `selection`, Jacobi-preconditioned CG for `centered` (any size, no factor in memory).
-pub fn default_solver(formulation: FormulationSpec) -> &'static str {
+pub(crate) fn default_solver(formulation: FormulationSpec) -> &'static str {
     match formulation {
         FormulationSpec::Selection => "diagonal",
         FormulationSpec::Centered => "cg:precond=jacobi",
@@ -15,7 +15,7 @@ pub fn default_solver(formulation: FormulationSpec) -> &'static str {
 }
 
 /// The reference solver of a formulation: an exact global solve.
-pub fn reference_solver(formulation: FormulationSpec) -> &'static str {
+pub(crate) fn reference_solver(formulation: FormulationSpec) -> &'static str {
     match formulation {
         FormulationSpec::Selection => default_solver(formulation),
         FormulationSpec::Centered => "ldlt",

@@ -6,9 +6,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use pf_schema::diff::{DiffReport, DiffRow, DiffSide, Verdict};
-use pf_schema::metadata::Metadata;
-use pf_schema::spread::Spread;
+use pf_schema::Metadata;
+use pf_schema::Spread;
+use pf_schema::{DiffReport, DiffRow, DiffSide, DiffVerdict as Verdict};
 
 /// One configuration of a report as a diff sees it.
 pub struct Keyed {
@@ -31,7 +31,7 @@ impl Keyed {
 
 /// A side's timing: the median over trials with its bootstrap interval, or `mean_ms` alone
 /// (one trial) where no spread was recorded.
-pub fn timing(spread: Option<&Spread>, mean_ms: f64) -> (f64, f64, f64, usize) {
+pub(crate) fn timing(spread: Option<&Spread>, mean_ms: f64) -> (f64, f64, f64, usize) {
     spread.map_or((mean_ms, mean_ms, mean_ms, 1), |s| {
         (s.median, s.ci_low, s.ci_high, s.values.len())
     })

@@ -3,10 +3,10 @@
 //! wave, and the observed order of convergence of a resolution study.
 
 /// The rise above the lowest height so far that marks a wave's arrival (m).
-pub const ARRIVAL_RISE_M: f64 = 0.05;
+pub(crate) const ARRIVAL_RISE_M: f64 = 0.05;
 
 /// `values` (at increasing `times`) at `t`, linearly interpolated; none outside the range.
-pub fn interpolate(times: &[f64], values: &[f64], t: f64) -> Option<f64> {
+pub(crate) fn interpolate(times: &[f64], values: &[f64], t: f64) -> Option<f64> {
     let (first, last) = (*times.first()?, *times.last()?);
     if !(first..=last).contains(&t) {
         return None;
@@ -19,7 +19,11 @@ pub fn interpolate(times: &[f64], values: &[f64], t: f64) -> Option<f64> {
 
 /// The root mean square of `simulated - measured` over the measured samples up to `until`
 /// that the simulated record covers; NaN if it covers none.
-pub fn rms_difference(simulated: (&[f64], &[f64]), measured: (&[f64], &[f64]), until: f64) -> f64 {
+pub(crate) fn rms_difference(
+    simulated: (&[f64], &[f64]),
+    measured: (&[f64], &[f64]),
+    until: f64,
+) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for (&t, &m) in measured
         .0
@@ -41,7 +45,7 @@ pub fn rms_difference(simulated: (&[f64], &[f64]), measured: (&[f64], &[f64]), u
 
 /// The first time the height rises [`ARRIVAL_RISE_M`] above the lowest height before it: the
 /// front at a dry gauge, the returning wave at one that drains first; none if it never does.
-pub fn arrival(times: &[f64], heights: &[f64]) -> Option<f64> {
+pub(crate) fn arrival(times: &[f64], heights: &[f64]) -> Option<f64> {
     let mut lowest = f64::INFINITY;
     for (&t, &h) in times.iter().zip(heights) {
         lowest = lowest.min(h);
@@ -54,7 +58,7 @@ pub fn arrival(times: &[f64], heights: &[f64]) -> Option<f64> {
 
 /// The observed order `p` of errors `e ~ C r^p` over particle radii: the least-squares
 /// slope of `log e` against `log r`; none with fewer than two finite positive pairs.
-pub fn observed_order(radii: &[f64], errors: &[f64]) -> Option<f64> {
+pub(crate) fn observed_order(radii: &[f64], errors: &[f64]) -> Option<f64> {
     let points: Vec<(f64, f64)> = radii
         .iter()
         .zip(errors)

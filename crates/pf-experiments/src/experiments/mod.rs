@@ -2,22 +2,22 @@
 //! it with the runner and collects the case results into its report, which `render`
 //! publishes; `diff` reads two reports back and matches them.
 
-pub mod blow_up;
-pub mod compare;
-pub mod convergence;
-pub mod defaults;
-pub mod diff;
-pub mod gauge_metrics;
-pub mod options;
-pub mod perf;
-pub mod phases;
-pub mod rho;
-pub mod setup;
-pub mod single_run;
-pub mod snapshot;
-pub mod spheric;
-pub mod stability;
-pub mod stats;
-pub mod sweep_rho;
-pub mod tune_rho;
-pub mod validate;
+pub(crate) mod blow_up;
+pub(crate) mod compare;
+pub(crate) mod convergence;
+pub(crate) mod defaults;
+pub(crate) mod diff;
+pub(crate) mod gauge_metrics;
+pub(crate) mod options;
+pub(crate) mod perf;
+pub(crate) mod phases;
+pub(crate) mod rho;
+pub(crate) mod setup;
+pub(crate) mod single_run;
+pub(crate) mod snapshot;
+pub(crate) mod spheric;
+pub(crate) mod stability;
+pub(crate) mod stats;
+pub(crate) mod sweep_rho;
+pub(crate) mod tune_rho;
+pub(crate) mod validate;

@@ -41,7 +41,7 @@ impl OutputOptions {
 }
 
 /// The thread count without `--threads`: every logical CPU.
-pub fn default_threads() -> usize {
+pub(crate) fn default_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
@@ -129,7 +129,7 @@ pub fn parse_seconds(text: &str) -> Result<f64, String> {
 
 /// Splits a comma-separated list of solver specs; a piece with `=` but no `:` or `+` is a
 /// further parameter of the spec before it (`chebyshev:rho=0.9,S=0,cg`).
-pub fn split_specs(text: &str) -> Vec<String> {
+pub(crate) fn split_specs(text: &str) -> Vec<String> {
     let mut specs: Vec<String> = Vec::new();
     for piece in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let continues = piece.contains('=') && !piece.contains(':') && !piece.contains('+');

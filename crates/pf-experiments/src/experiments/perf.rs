@@ -16,20 +16,20 @@ use super::options::OutputOptions;
 use super::stats::{machines, spread_of, steal_max};
 use crate::execute::runner::Results;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::{csv_rows, markdown};
+use pf_report::{perf_markdown, perf_rows};
+use pf_schema::CaseSummary;
+use pf_schema::Metadata;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::case::CaseSummary;
-use pf_schema::diff::{DiffReport, DiffSide};
-use pf_schema::figures::{RunFigures, median};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::dir::path_safe;
-use pf_schema::output::files::write_csv;
-use pf_schema::perf::{PerfFailure, PerfReport, PerfRow};
-use pf_schema::plan::{Case, Plan, SceneSource, Stop};
-use pf_schema::status::RunStatus;
+use pf_schema::path_safe;
+use pf_schema::write_csv;
+use pf_schema::{Case, Plan, SceneSource, Stop};
+use pf_schema::{DiffReport, DiffSide};
+use pf_schema::{PerfFailure, PerfReport, PerfRow};
+use pf_schema::{RunFigures, median};
 
 /// The scenes `perf` measures by default, 5,000 to 298,000 fluid particles.
-pub const PERF_SCENES: [&str; 5] = [
+pub(crate) const PERF_SCENES: [&str; 5] = [
     "bench-scenes/dam_break_small.json",
     "bench-scenes/dam_break_30k.json",
     "bench-scenes/dam_break_88k.json",
@@ -103,7 +103,7 @@ fn plan(args: &PerfOptions, scenes: &[PathBuf]) -> Plan {
 
 /// `pfbench perf`: the cost of the time step at a fixed number of passes, per scene and
 /// thread count, each case in a process of its own.
-pub struct Perf;
+pub(crate) struct Perf;
 
 /// The scenes of `args` (default: [`PERF_SCENES`]), each checked to exist.
 fn scenes(args: &PerfOptions) -> Result<Vec<PathBuf>> {
@@ -170,11 +170,11 @@ impl Experiment for Perf {
     }
 
     fn markdown(&self, report: &PerfReport) -> String {
-        markdown::perf::perf_markdown(report)
+        perf_markdown(report)
     }
 
     fn write_csv(&self, dir: &Path, report: &PerfReport) -> Result<usize> {
-        write_csv(&dir.join("perf.csv"), csv_rows::perf_rows(report))?;
+        write_csv(&dir.join("perf.csv"), perf_rows(report))?;
         Ok(1)
     }
 

@@ -3,14 +3,14 @@
 //! largest speed, so
 //! a whole run shows where solvers differ.
 
-use pf_schema::compare::Phase;
-use pf_schema::figures::mean;
-use pf_schema::status::StepOutcome;
-use pf_schema::steps::StepRow;
+use pf_schema::Phase;
+use pf_schema::StepOutcome;
+use pf_schema::StepRow;
+use pf_schema::mean;
 
 /// The windows `[k w, (k+1) w)` of `rows` by the simulated time at each step's start, in
 /// order; windows without steps are left out.
-pub fn phases(rows: &[StepRow], window_s: f64) -> Vec<Phase> {
+pub(crate) fn phases(rows: &[StepRow], window_s: f64) -> Vec<Phase> {
     if window_s.is_nan() || window_s <= 0.0 || rows.is_empty() {
         return Vec::new();
     }

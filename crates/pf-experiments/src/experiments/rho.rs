@@ -6,12 +6,12 @@ use pf_solvers::Registry;
 
 /// `spec` with `rho=value` added to its accelerator part; an error if it has none or sets
 /// rho already.
-pub fn with_rho(registry: &Registry, spec: &str, rho: f64) -> Result<String> {
+pub(crate) fn with_rho(registry: &Registry, spec: &str, rho: f64) -> Result<String> {
     with_rho_text(registry, spec, &rho.to_string())
 }
 
 /// [`with_rho`] with the value as written (`auto`, `adaptive` or a number).
-pub fn with_rho_text(registry: &Registry, spec: &str, rho: &str) -> Result<String> {
+pub(crate) fn with_rho_text(registry: &Registry, spec: &str, rho: &str) -> Result<String> {
     let resolved = registry.resolve(spec).context("--solver")?;
     if !resolved.is_accelerated() {
         bail!(
@@ -24,7 +24,12 @@ pub fn with_rho_text(registry: &Registry, spec: &str, rho: &str) -> Result<Strin
 /// `spec` with `name=value` added to its last part (the accelerator if there is one, else
 /// the backend); an error if the part sets it already or the registry refuses the result
 /// (an unknown parameter, a value out of its range).
-pub fn with_param(registry: &Registry, spec: &str, name: &str, value: &str) -> Result<String> {
+pub(crate) fn with_param(
+    registry: &Registry,
+    spec: &str,
+    name: &str,
+    value: &str,
+) -> Result<String> {
     let last = spec.rsplit('+').next().unwrap_or(spec);
     let sets = last.split_once(':').is_some_and(|(_, params)| {
         params
@@ -43,7 +48,7 @@ pub fn with_param(registry: &Registry, spec: &str, name: &str, value: &str) -> R
 }
 
 /// The unaccelerated solver under a Chebyshev spec (`chebyshev` runs `jacobi-1`).
-pub fn unaccelerated(spec: &str) -> String {
+pub(crate) fn unaccelerated(spec: &str) -> String {
     match spec.split_once('+') {
         Some((backend, _)) => backend.to_string(),
         None => "jacobi-1".to_string(),
@@ -51,7 +56,7 @@ pub fn unaccelerated(spec: &str) -> String {
 }
 
 /// The index of the smallest finite cost (none if there is none).
-pub fn argmin(costs: &[f64]) -> Option<usize> {
+pub(crate) fn argmin(costs: &[f64]) -> Option<usize> {
     costs
         .iter()
         .enumerate()
@@ -60,16 +65,14 @@ pub fn argmin(costs: &[f64]) -> Option<usize> {
         .map(|(k, _)| k)
 }
 
-/// The points a search evaluated, `(x, cost)`, in order, and the best of them.
-pub struct Search {
-    /// Every evaluation.
-    pub seen: Vec<(f64, f64)>,
-    /// The one with the smallest finite cost.
+/// The best point a search evaluated.
+pub(crate) struct Search {
+    /// The `(x, cost)` with the smallest finite cost.
     pub best: (f64, f64),
 }
 
 /// Golden-section search for the minimum of `cost` on `[lo, hi]` with `evaluations` calls.
-pub fn golden_section(
+pub(crate) fn golden_section(
     lo: f64,
     hi: f64,
     evaluations: usize,
@@ -110,7 +113,7 @@ pub fn golden_section(
             key(p.1).total_cmp(&key(q.1))
         })
         .unwrap_or((f64::NAN, f64::NAN));
-    Ok(Search { seen, best })
+    Ok(Search { best })
 }
 
 #[cfg(test)]
@@ -134,12 +137,16 @@ mod tests {
 
     #[test]
     fn golden_section_finds_the_minimum_of_a_convex_cost() {
-        let Search { seen, best } =
-            golden_section(0.8, 0.995, 20, |r| Ok((r - 0.925f64).powi(2))).unwrap();
-        assert_eq!(seen.len(), 20);
+        let mut calls = 0;
+        let Search { best } = golden_section(0.8, 0.995, 20, |r| {
+            calls += 1;
+            Ok((r - 0.925f64).powi(2))
+        })
+        .unwrap();
+        assert_eq!(calls, 20);
         assert!((best.0 - 0.925).abs() < 1e-3, "{best:?}");
         // A failing region (NaN) pushes the search away.
-        let Search { best, .. } = golden_section(0.8, 0.995, 20, |r| {
+        let Search { best } = golden_section(0.8, 0.995, 20, |r| {
             Ok(if r > 0.95 {
                 f64::NAN
             } else {

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use anyhow::{Context as _, Result};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::dir::{create_result_dir, scratch_dir};
+use pf_schema::Metadata;
+use pf_schema::{create_result_dir, scratch_dir};
 use pf_solvers::Registry;
 
 use super::options::OutputOptions;
@@ -14,7 +14,7 @@ use crate::execute::runner::{RunMode, Runner};
 use crate::experiment::Context;
 
 /// An experiment's directory, context and runner.
-pub struct Setup {
+pub(crate) struct Setup {
     /// What its plan and collector are given.
     pub context: Context,
     /// The runner of its cases.
@@ -25,7 +25,7 @@ impl Setup {
     /// Opens the result directory of `output` (default: a new one named after `name` and
     /// `what` under results/runs/); cases resolve their solvers in `registry`; `child_exe`
     /// runs isolated cases in their own process; `mode` runs or only collects the cases.
-    pub fn open(
+    pub(crate) fn open(
         output: &OutputOptions,
         (name, what): (&str, &str),
         registry: &Arc<Registry>,

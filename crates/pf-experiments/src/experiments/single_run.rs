@@ -17,11 +17,11 @@ use crate::execute::observer::Observer;
 use crate::execute::recorder::{RecordOptions, Recorder};
 use crate::execute::scene;
 use crate::execute::solver::build_solver;
-use pf_report::media::frames::FrameFormat;
-use pf_schema::case::CaseSummary;
-use pf_schema::output::dir::{create_result_dir, scratch_dir};
-use pf_schema::output::files::write_json;
-use pf_schema::plan::{Case, SceneOverrides, SceneSource, Stop};
+use pf_report::FrameFormat;
+use pf_schema::CaseSummary;
+use pf_schema::write_json;
+use pf_schema::{Case, SceneOverrides, SceneSource, Stop};
+use pf_schema::{create_result_dir, scratch_dir};
 
 /// Options of `pfbench run`.
 #[derive(Clone, Debug)]
@@ -91,7 +91,7 @@ impl Observer for Announce<'_> {
 }
 
 /// Runs `pfbench run` with the solvers of `registry`.
-pub fn run(args: &RunOptions, registry: &Arc<Registry>) -> Result<RunOutcome> {
+pub fn run_single(args: &RunOptions, registry: &Arc<Registry>) -> Result<RunOutcome> {
     let source = args
         .scene
         .clone()

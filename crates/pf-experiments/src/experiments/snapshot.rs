@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use pf_scenes::World;
 
-use pf_report::media::frames::{Frame, read_frame};
-use pf_report::media::picture::{Picture, View, framing_of, render_png};
+use pf_report::{Frame, read_frame};
+use pf_report::{Picture, View, framing_of, render_png};
 
 /// Options of `pfbench snapshot`.
 #[derive(Clone, Debug)]

@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 /// One gauge: its name, its position along the tank (m, from the wall behind the box) and
 /// the record's column. The gauges lie on the tank's centre line, z = 0.5 m. The record's
 /// columns are named by position because the official file's labels H1 and H3 are swapped.
-pub const GAUGES: [(&str, f64, &str); 4] = [
+pub(crate) const GAUGES: [(&str, f64, &str); 4] = [
     ("H1", 0.496, "H3file_at_x0.496_m"),
     ("H2", 0.992, "H2file_at_x0.992_m"),
     ("H3", 1.488, "H1file_at_x1.488_m"),
@@ -18,12 +18,12 @@ pub const GAUGES: [(&str, f64, &str); 4] = [
 ];
 
 /// The gauges' position across the tank (m).
-pub const GAUGE_Z: f64 = 0.5;
+pub(crate) const GAUGE_Z: f64 = 0.5;
 
 /// The experiment's water heights: the sample times and one series per gauge of
 /// [`GAUGES`], in that order.
 #[derive(Clone, Debug)]
-pub struct Record {
+pub(crate) struct Record {
     /// Sample times (s), increasing.
     pub times: Vec<f64>,
     /// `heights[g][k]` (m).
@@ -31,7 +31,7 @@ pub struct Record {
 }
 
 /// Reads the record: the `t_s` column and the gauges' columns, by name.
-pub fn read_record(path: &Path) -> Result<Record> {
+pub(crate) fn read_record(path: &Path) -> Result<Record> {
     let shown = path.display();
     let mut reader = csv::Reader::from_path(path)
         .with_context(|| format!("{shown}: cannot read the experimental record"))?;

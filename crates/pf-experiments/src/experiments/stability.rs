@@ -15,18 +15,20 @@ use super::options::{BoundOptions, OutputOptions, parse_formulation, split_specs
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::chart::Chart;
-use pf_report::{charts, csv_rows, markdown};
+use pf_report::Chart;
+use pf_report::{matrix_markdown, stability_charts, stability_markdown, stability_rows};
+use pf_schema::Metadata;
+use pf_schema::RunFigures;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::figures::RunFigures;
-use pf_schema::metadata::Metadata;
-use pf_schema::output::dir::path_safe;
-use pf_schema::output::files::write_csv;
-use pf_schema::output::steps_csv::read_steps;
-use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource};
-use pf_schema::stability::{CaseInfo, StabilityBounds, StabilityReport, StabilityResult, Verdict};
-use pf_schema::status::RunStatus;
-use pf_schema::steps::StepRow;
+use pf_schema::StepRow;
+use pf_schema::path_safe;
+use pf_schema::read_steps;
+use pf_schema::write_csv;
+use pf_schema::{Case, Plan, SceneOverrides, SceneSource};
+use pf_schema::{
+    CaseInfo, StabilityBounds, StabilityReport, StabilityResult, StabilityVerdict as Verdict,
+};
 
 /// The solvers a suite runs by default: every backend, Chebyshev with a fixed and with an
 /// adaptive rho, and Anderson.
@@ -34,15 +36,15 @@ pub const STABILITY_SOLVERS: &str =
     "diagonal,cg,cg-1,jacobi,jacobi-1,ldlt,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson";
 
 /// The Chebyshev part of the parameter grid run on the suite's `base.json`: rho.
-pub const GRID_RHO: [&str; 4] = ["0.9", "0.99", "0.999", "0.9999"];
+pub(crate) const GRID_RHO: [&str; 4] = ["0.9", "0.99", "0.999", "0.9999"];
 /// The grid's schedules.
-pub const GRID_SCHEDULE: [&str; 2] = ["golub-varga", "wscg"];
+pub(crate) const GRID_SCHEDULE: [&str; 2] = ["golub-varga", "wscg"];
 /// The grid's delays.
-pub const GRID_S: [&str; 3] = ["0", "5", "10"];
+pub(crate) const GRID_S: [&str; 3] = ["0", "5", "10"];
 /// The grid's under-relaxations.
-pub const GRID_GAMMA: [&str; 2] = ["0.6", "1"];
+pub(crate) const GRID_GAMMA: [&str; 2] = ["0.6", "1"];
 /// The Anderson histories of the grid.
-pub const GRID_ANDERSON_M: [&str; 4] = ["1", "3", "5", "10"];
+pub(crate) const GRID_ANDERSON_M: [&str; 4] = ["1", "3", "5", "10"];
 
 /// Options of `pfbench stability`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -153,7 +155,7 @@ fn suite_files(dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// Every spec of the grid: Chebyshev's parameters, then Anderson's history.
-pub fn grid_specs() -> Vec<String> {
+pub(crate) fn grid_specs() -> Vec<String> {
     let mut specs = Vec::new();
     for rho in GRID_RHO {
         for schedule in GRID_SCHEDULE {
@@ -242,7 +244,7 @@ fn plan(
 }
 
 /// `pfbench stability`: every solver through the stability suite, a verdict per case.
-pub struct Stability;
+pub(crate) struct Stability;
 
 /// The verdicts' bounds of `args`.
 fn bounds(args: &StabilityOptions) -> StabilityBounds {
@@ -333,19 +335,19 @@ impl Experiment for Stability {
     }
 
     fn markdown(&self, report: &StabilityReport) -> String {
-        markdown::stability::stability_markdown(report)
+        stability_markdown(report)
     }
 
     fn printed(&self, report: &StabilityReport) -> String {
-        markdown::stability::matrix_markdown(report)
+        matrix_markdown(report)
     }
 
     fn charts(&self, report: &StabilityReport) -> Vec<Chart> {
-        charts::stability::stability_charts(report)
+        stability_charts(report)
     }
 
     fn write_csv(&self, dir: &Path, report: &StabilityReport) -> Result<usize> {
-        write_csv(&dir.join("stability.csv"), csv_rows::stability_rows(report))?;
+        write_csv(&dir.join("stability.csv"), stability_rows(report))?;
         Ok(1)
     }
 }

@@ -4,18 +4,18 @@
 
 use pf_core::random::Sequence;
 
-use pf_schema::case::CaseSummary;
-use pf_schema::figures::median;
-use pf_schema::metadata::distinct;
-use pf_schema::spread::Spread;
+use pf_schema::CaseSummary;
+use pf_schema::Spread;
+use pf_schema::distinct;
+use pf_schema::median;
 
 /// Bootstrap resamples per interval.
-pub const RESAMPLES: usize = 2000;
+pub(crate) const RESAMPLES: usize = 2000;
 
 /// The spread of `values` (non-finite values left out; all NaN for none): median, min,
 /// max and the 2.5% and 97.5% percentiles of the medians of `RESAMPLES` resamples with
 /// replacement. With three trials the interval is close to [min, max].
-pub fn spread_of(values: &[f64]) -> Spread {
+pub(crate) fn spread_of(values: &[f64]) -> Spread {
     let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     let nan = f64::NAN;
     if finite.is_empty() {
@@ -51,14 +51,14 @@ pub fn spread_of(values: &[f64]) -> Spread {
 }
 
 /// The largest share of CPU time stolen during one of `summaries` (none where none recorded it).
-pub fn steal_max<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Option<f64> {
+pub(crate) fn steal_max<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Option<f64> {
     summaries
         .filter_map(|s| s.machine.steal)
         .max_by(f64::total_cmp)
 }
 
 /// The machines `summaries` ran on, `host (CPU model)`, sorted, each once.
-pub fn machines<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Vec<String> {
+pub(crate) fn machines<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> Vec<String> {
     let labels: Vec<String> = summaries
         .map(|s| format!("{} ({})", s.machine.host, s.metadata.cpu))
         .collect();

@@ -17,17 +17,17 @@ use super::stats::{machines, spread_of, steal_max};
 use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::chart::Chart;
-use pf_report::{charts, csv_rows, markdown};
+use pf_report::Chart;
+use pf_report::{sweep_charts, sweep_rows, sweep_text};
+use pf_schema::CaseSummary;
+use pf_schema::Metadata;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::case::CaseSummary;
-use pf_schema::compare::Timing;
-use pf_schema::diff::{DiffReport, DiffSide};
-use pf_schema::metadata::Metadata;
-use pf_schema::output::files::write_csv;
-use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource};
-use pf_schema::status::RunStatus;
-use pf_schema::sweep::{SweepBest, SweepPoint, SweepReport};
+use pf_schema::Timing;
+use pf_schema::write_csv;
+use pf_schema::{Case, Plan, SceneOverrides, SceneSource};
+use pf_schema::{DiffReport, DiffSide};
+use pf_schema::{SweepBest, SweepPoint, SweepReport};
 
 /// Options of `pfbench sweep-rho`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -56,7 +56,7 @@ pub struct SweepOptions {
 
 /// A sweep's point from its cases' summaries (the first trial's figures, every trial's
 /// mean ms per step).
-pub fn point(value: f64, trials: &[&CaseSummary]) -> SweepPoint {
+pub(crate) fn point(value: f64, trials: &[&CaseSummary]) -> SweepPoint {
     let s = trials[0];
     let means: Vec<f64> = trials.iter().map(|t| t.figures.mean_ms_per_step).collect();
     SweepPoint {
@@ -79,7 +79,7 @@ fn trials(results: &Results, id: impl Fn(usize) -> String, repeat: usize) -> Vec
 }
 
 /// How the sweep and the search run each value.
-pub struct RhoRuns<'a> {
+pub(crate) struct RhoRuns<'a> {
     /// The scene file.
     pub scene: &'a std::path::Path,
     /// Steps per run.
@@ -94,7 +94,7 @@ pub struct RhoRuns<'a> {
 
 impl RhoRuns<'_> {
     /// The case running `spec`, labelled `label`.
-    pub fn case(&self, id: String, label: String, spec: &str) -> Case {
+    pub(crate) fn case(&self, id: String, label: String, spec: &str) -> Case {
         let scene = SceneSource::File(self.scene.into());
         Case::simulate(id, label, scene, spec, self.steps, self.threads)
             .with_warmup(self.warmup)
@@ -107,12 +107,12 @@ const DEFAULT_RHO: &str = "0.80:0.99:0.01";
 
 /// The case id of trial `k` of `name = value` (`rho-0.9250-r0`).
 fn point_id(name: &str, value: f64, k: usize) -> String {
-    pf_schema::output::dir::path_safe(&format!("{name}-{value:.4}-r{k}"))
+    pf_schema::path_safe(&format!("{name}-{value:.4}-r{k}"))
 }
 
 /// `pfbench sweep-rho`: mean time per step against Chebyshev's rho (the paper's Figure 4)
 /// or another parameter of the solver's last part.
-pub struct SweepRho;
+pub(crate) struct SweepRho;
 
 /// The swept values with their solver specs.
 type Specs = Vec<(f64, String)>;
@@ -207,15 +207,15 @@ impl Experiment for SweepRho {
     }
 
     fn markdown(&self, report: &SweepReport) -> String {
-        markdown::sweep::sweep_text(report)
+        sweep_text(report)
     }
 
     fn charts(&self, report: &SweepReport) -> Vec<Chart> {
-        charts::sweep::sweep_charts(report)
+        sweep_charts(report)
     }
 
     fn write_csv(&self, dir: &Path, report: &SweepReport) -> Result<usize> {
-        write_csv(&dir.join("sweep.csv"), csv_rows::sweep_rows(report))?;
+        write_csv(&dir.join("sweep.csv"), sweep_rows(report))?;
         Ok(1)
     }
 

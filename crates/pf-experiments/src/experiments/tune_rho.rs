@@ -15,13 +15,13 @@ use super::sweep_rho::{RhoRuns, point};
 use crate::execute::runner::{Results, Runner};
 use crate::execute::scene;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::markdown;
+use pf_report::tune_text;
+use pf_schema::Metadata;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::case::TaskOutput;
-use pf_schema::metadata::Metadata;
-use pf_schema::plan::{Case, Plan, SceneOverrides, SceneSource, Task};
-use pf_schema::status::RunStatus;
-use pf_schema::sweep::TuneReport;
+use pf_schema::TaskOutput;
+use pf_schema::TuneReport;
+use pf_schema::{Case, Plan, SceneOverrides, SceneSource, Task};
 
 /// Options of `pfbench tune-rho`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -138,7 +138,7 @@ fn search(args: &TuneOptions, context: &Context, runner: &mut Runner) -> Result<
 }
 
 /// `pfbench tune-rho`: rho chosen the paper's way, by a sequential search.
-pub struct TuneRho;
+pub(crate) struct TuneRho;
 
 impl Experiment for TuneRho {
     type Options = TuneOptions;
@@ -186,6 +186,6 @@ impl Experiment for TuneRho {
     }
 
     fn markdown(&self, report: &TuneReport) -> String {
-        markdown::sweep::tune_text(report)
+        tune_text(report)
     }
 }

@@ -18,17 +18,15 @@ use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::chart::Chart;
-use pf_report::{charts, csv_rows, markdown};
+use pf_report::Chart;
+use pf_report::{validation_charts, validation_markdown, validation_rows};
+use pf_schema::Metadata;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::metadata::Metadata;
-use pf_schema::output::dir::path_safe;
-use pf_schema::output::files::write_csv;
-use pf_schema::output::gauges_csv::{GAUGES_CSV, read_gauges};
-use pf_schema::plan::{Case, GaugeSpec, Plan, SceneOverrides, SceneSource, Task};
-use pf_schema::validation::{
-    GaugeError, MeasuredGauge, ObservedOrder, ValidationReport, ValidationRun,
-};
+use pf_schema::path_safe;
+use pf_schema::write_csv;
+use pf_schema::{Case, GaugeSpec, Plan, SceneOverrides, SceneSource, Task};
+use pf_schema::{GAUGES_CSV, read_gauges};
+use pf_schema::{GaugeError, MeasuredGauge, ObservedOrder, ValidationReport, ValidationRun};
 
 /// Options of `pfbench validate`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -112,7 +110,7 @@ fn plan(
 }
 
 /// `pfbench validate`: SPHERIC test 2 against the experiment's water heights.
-pub struct Validate;
+pub(crate) struct Validate;
 
 /// What a validation runs: its solvers (checked in `registry`), radii and steps.
 struct Checked {
@@ -213,15 +211,15 @@ impl Experiment for Validate {
     }
 
     fn markdown(&self, report: &ValidationReport) -> String {
-        markdown::validation::validation_markdown(report)
+        validation_markdown(report)
     }
 
     fn charts(&self, report: &ValidationReport) -> Vec<Chart> {
-        charts::validation::validation_charts(report)
+        validation_charts(report)
     }
 
     fn write_csv(&self, dir: &Path, report: &ValidationReport) -> Result<usize> {
-        write_csv(&dir.join("validate.csv"), csv_rows::validation_rows(report))?;
+        write_csv(&dir.join("validate.csv"), validation_rows(report))?;
         Ok(1)
     }
 }

@@ -4,7 +4,7 @@
 use std::ops::Range;
 
 /// The range of `values` with a margin (a factor on a log axis); a unit range for none.
-pub fn padded(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
+pub(crate) fn padded(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
     });
@@ -35,7 +35,7 @@ const MIN_LOG_LABELS: [usize; 3] = [4, 3, 0];
 /// with fewer than four of those, also 2 and 5 times each; with fewer than three then,
 /// every multiple 1-9) and the unlabelled minor ones (the other multiples 1-9 of each
 /// power).
-pub fn log_ticks(range: &Range<f64>) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn log_ticks(range: &Range<f64>) -> (Vec<f64>, Vec<f64>) {
     let first = range.start.log10().floor() as i32;
     let last = range.end.log10().ceil() as i32;
     let at = |mantissas: &[u32]| -> Vec<f64> {
@@ -59,18 +59,18 @@ pub fn log_ticks(range: &Range<f64>) -> (Vec<f64>, Vec<f64>) {
 
 /// The label of a tick of a log axis: plain when every label of the axis is between 0.01
 /// and 1e5 (`0.05`, `200`), else in exponent form (`5e-7`), so one axis never mixes both.
-pub fn log_label(v: f64, plain: bool) -> String {
+pub(crate) fn log_label(v: f64, plain: bool) -> String {
     if plain { short(v) } else { format!("{v:e}") }
 }
 
 /// Whether every tick of a log axis can be written plainly (see [`log_label`]).
-pub fn plain_log_labels(ticks: &[f64]) -> bool {
+pub(crate) fn plain_log_labels(ticks: &[f64]) -> bool {
     ticks.iter().all(|v| (1e-2..1e5).contains(v))
 }
 
 /// A tick label of a linear axis: at most four decimals, exponent form for very large or
 /// small values.
-pub fn short(v: f64) -> String {
+pub(crate) fn short(v: f64) -> String {
     let a = v.abs();
     if a != 0.0 && !(1e-2..1e5).contains(&a) {
         let text = format!("{v:.1e}");

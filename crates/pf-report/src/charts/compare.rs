@@ -4,9 +4,9 @@
 //! trials' range as error bars).
 
 use super::super::chart::{Bar, Body, Chart, Series};
-use pf_schema::output::dir::path_safe;
 use crate::markdown::numbers::thousands;
-use pf_schema::compare::{CompareReport, RunResult, SceneResult};
+use pf_schema::path_safe;
+use pf_schema::{CompareReport, RunResult, SceneResult};
 
 /// Per scene: ms per step per solver (bars), outer iterations and ms per step over
 /// simulated time, density error and deviation from the reference against ms per step.

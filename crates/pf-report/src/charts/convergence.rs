@@ -3,8 +3,8 @@
 
 use super::super::chart::{Body, Chart, Series};
 use crate::markdown::numbers::thousands;
-use pf_schema::case::IteratePoint;
-use pf_schema::convergence::ConvergenceReport;
+use pf_schema::ConvergenceReport;
+use pf_schema::IteratePoint;
 
 /// Error against the reference fixed point over one time step, against wall time and
 /// against the outer iteration (log error axis).

@@ -3,7 +3,7 @@
 use plotters::style::RGBColor;
 
 use super::super::chart::{Body, Chart};
-use pf_schema::stability::{StabilityReport, StabilityResult, Verdict, find};
+use pf_schema::{StabilityReport, StabilityResult, StabilityVerdict as Verdict, find};
 
 /// The colour of a verdict in the heat maps.
 fn verdict_colour(v: Verdict) -> RGBColor {

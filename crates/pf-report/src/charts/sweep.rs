@@ -5,7 +5,7 @@
 use super::super::chart::{Body, Chart, Mark, Series};
 use super::axes::short;
 use crate::markdown::numbers::thousands;
-use pf_schema::sweep::{SweepPoint, SweepReport};
+use pf_schema::{SweepPoint, SweepReport};
 
 /// Mean ms per step and outer iterations per step against the parameter, the minimum marked.
 pub fn sweep_charts(report: &SweepReport) -> Vec<Chart> {

@@ -3,7 +3,7 @@
 //! al.'s figures: time in s, height in m).
 
 use super::super::chart::{Body, Chart, Series};
-use pf_schema::validation::ValidationReport;
+use pf_schema::ValidationReport;
 
 /// A chart per (radius, gauge): `heights_r<mm>_<gauge>`.
 pub fn validation_charts(report: &ValidationReport) -> Vec<Chart> {

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use super::numbers::thousands;
 use super::steal::{most_stolen, stolen_sentence};
-use pf_schema::compare::{CompareReport, Ranking, RunResult, SceneResult};
+use pf_schema::{CompareReport, Ranking, RunResult, SceneResult};
 
 /// A Table 1 entry: the median over trials of the mean ms per step with its range, bold
 /// for a clear winner, `≈` when tied with the fastest, `†` with artifacts, `‡` when judged

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use pf_schema::case::IteratePoint;
-use pf_schema::convergence::ConvergenceReport;
+use pf_schema::ConvergenceReport;
+use pf_schema::IteratePoint;
 
 /// The error a table row reports the first crossing of (units of d).
 const CROSSING_D: f64 = 1e-3;

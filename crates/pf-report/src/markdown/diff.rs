@@ -1,7 +1,7 @@
 //! `pfbench diff`'s printed table: per configuration the old and new median ms per step,
 //! their ratio with its interval and the verdict, and what changed besides the time.
 
-use pf_schema::diff::{DiffReport, DiffRow, DiffSide, Verdict};
+use pf_schema::{DiffReport, DiffRow, DiffSide, DiffVerdict as Verdict};
 
 /// How a verdict prints.
 fn verdict_text(v: Verdict) -> &'static str {

@@ -1,12 +1,12 @@
 //! Markdown tables and printed text of every report, read from the schema only.
 
-pub mod compare;
-pub mod convergence;
-pub mod diff;
-pub mod numbers;
-pub mod perf;
-pub mod run;
-pub mod stability;
-pub mod steal;
-pub mod sweep;
-pub mod validation;
+pub(crate) mod compare;
+pub(crate) mod convergence;
+pub(crate) mod diff;
+pub(crate) mod numbers;
+pub(crate) mod perf;
+pub(crate) mod run;
+pub(crate) mod stability;
+pub(crate) mod steal;
+pub(crate) mod sweep;
+pub(crate) mod validation;

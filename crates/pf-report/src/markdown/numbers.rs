@@ -1,7 +1,7 @@
 //! Numbers as the tables print them.
 
 /// `12345` as `12,345`.
-pub fn thousands(n: usize) -> String {
+pub(crate) fn thousands(n: usize) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (k, c) in digits.chars().enumerate() {
@@ -14,7 +14,7 @@ pub fn thousands(n: usize) -> String {
 }
 
 /// `v` with `digits` decimals, or `missing` for none.
-pub fn fixed(v: Option<f64>, digits: usize, missing: &str) -> String {
+pub(crate) fn fixed(v: Option<f64>, digits: usize, missing: &str) -> String {
     v.map_or(missing.to_string(), |v| format!("{v:.digits$}"))
 }
 

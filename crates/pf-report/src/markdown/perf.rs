@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use super::numbers::fixed;
 use super::steal::{most_stolen, stolen_sentence};
-use pf_schema::perf::PerfReport;
+use pf_schema::PerfReport;
 
 /// The table as Markdown, with the setting and the machine.
 pub fn perf_markdown(report: &PerfReport) -> String {
@@ -71,7 +71,7 @@ fn notes(s: &mut String, report: &PerfReport) {
         );
         let _ = writeln!(s, "\nTiming: {}", stolen_sentence(steal, &which));
     }
-    let timed_on = pf_schema::metadata::distinct(
+    let timed_on = pf_schema::distinct(
         report
             .rows
             .iter()

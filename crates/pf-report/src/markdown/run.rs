@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use pf_schema::case::CaseSummary;
+use pf_schema::CaseSummary;
 
 /// The run's figures in a few lines.
 pub fn run_text(s: &CaseSummary, dir: &Path) -> String {

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use pf_schema::stability::{StabilityReport, StabilityResult, Verdict, find};
+use pf_schema::{StabilityReport, StabilityResult, StabilityVerdict as Verdict, find};
 
 /// The case x solver matrix (a row per case and formulation).
 pub fn matrix_markdown(report: &StabilityReport) -> String {

@@ -2,7 +2,7 @@
 
 /// "The hypervisor stole up to X% ..." for the largest `share` (0-1) of one trial, with
 /// `which` naming that trial and where each entry's share is listed (docs/design.md §5.3).
-pub fn stolen_sentence(share: f64, which: &str) -> String {
+pub(crate) fn stolen_sentence(share: f64, which: &str) -> String {
     format!(
         "the hypervisor stole up to {:.1}% of the machine's CPU time during a trial ({which}): a trial timed under steal is slower by about its share.",
         100.0 * share
@@ -10,7 +10,7 @@ pub fn stolen_sentence(share: f64, which: &str) -> String {
 }
 
 /// The largest share of `items` and the item it belongs to (none where none recorded one).
-pub fn most_stolen<T>(items: impl Iterator<Item = (T, Option<f64>)>) -> Option<(T, f64)> {
+pub(crate) fn most_stolen<T>(items: impl Iterator<Item = (T, Option<f64>)>) -> Option<(T, f64)> {
     items
         .filter_map(|(item, share)| Some((item, share?)))
         .max_by(|a, b| a.1.total_cmp(&b.1))

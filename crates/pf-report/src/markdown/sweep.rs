@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use super::steal::{most_stolen, stolen_sentence};
-use pf_schema::sweep::{SweepReport, TuneReport};
+use pf_schema::{SweepReport, TuneReport};
 
 /// The sweep's table (Markdown), its best value and the `rho=auto` run.
 pub fn sweep_text(report: &SweepReport) -> String {

@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use super::numbers::{fixed, thousands};
-use pf_schema::validation::{ValidationReport, ValidationRun};
+use pf_schema::{ValidationReport, ValidationRun};
 
 /// The whole of `validate.md`.
 pub fn validation_markdown(report: &ValidationReport) -> String {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use pf_core::{Stepper, Vec3};
 
-use pf_schema::output::files::write_atomic;
+use pf_schema::write_atomic;
 
 /// One frame of particles, in stable-id order.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,4 +1,4 @@
 //! What a run shows of its particles: frames (VTK, PLY) and pictures (PNG, GIF).
 
-pub mod frames;
-pub mod picture;
+pub(crate) mod frames;
+pub(crate) mod picture;

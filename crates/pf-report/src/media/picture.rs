@@ -10,7 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::font::register_font;
-use pf_schema::output::files::{rename_into_place, temporary_beside};
+use pf_schema::{rename_into_place, temporary_beside};
 
 /// The direction of view.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -80,10 +80,10 @@ pub fn framing_of(view: View, boundary: &[Vec3], fluid: &[Vec3], gravity: f64) -
 }
 
 /// Image size in pixels.
-pub const SIZE: (u32, u32) = (960, 640);
+pub(crate) const SIZE: (u32, u32) = (960, 640);
 
 /// A speed on a blue-cyan-yellow-red scale (0 to `max`).
-pub fn speed_colour(speed: f64, max: f64) -> RGBColor {
+pub(crate) fn speed_colour(speed: f64, max: f64) -> RGBColor {
     const STOPS: [(f64, [f64; 3]); 5] = [
         (0.0, [30.0, 60.0, 200.0]),
         (0.3, [20.0, 180.0, 230.0]),
@@ -132,7 +132,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
 }
 
 /// Draws a picture onto `area`.
-pub fn draw<DB: DrawingBackend>(
+pub(crate) fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     picture: &Picture,
     framing: &Framing,

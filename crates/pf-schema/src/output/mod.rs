@@ -1,8 +1,8 @@
 //! Where results go on disk (docs/design.md §6): result directories, atomic files, the
 //! per-step CSV, the gauges' CSV. Knows nothing of experiments.
 
-pub mod dir;
-pub mod files;
-pub mod gauges_csv;
-pub mod inputs;
-pub mod steps_csv;
+pub(crate) mod dir;
+pub(crate) mod files;
+pub(crate) mod gauges_csv;
+pub(crate) mod inputs;
+pub(crate) mod steps_csv;
