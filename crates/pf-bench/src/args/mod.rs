@@ -18,7 +18,7 @@ pub(crate) mod work;
 mod prelude {
     pub(super) use std::path::PathBuf;
 
-    pub(super) use super::output::{BoundArgs, OutputArgs};
+    pub(super) use super::output::{BoundArgs, DirArgs, OutputArgs};
     pub(super) use pf_experiments::CompareOptions;
     pub(super) use pf_experiments::ConvergenceOptions;
     pub(super) use pf_experiments::PAPER_SOLVERS;

@@ -24,12 +24,9 @@ impl From<BoundArgs> for BoundOptions {
     }
 }
 
-/// The options every command that writes a result directory shares.
+/// Where a command writes its result directory, and how loudly.
 #[derive(Clone, Debug, Default, clap::Args)]
-pub struct OutputArgs {
-    /// Worker threads; default: every logical CPU.
-    #[arg(long, value_parser = at_least_one)]
-    pub threads: Option<usize>,
+pub struct DirArgs {
     /// Output directory; default: a new directory under results/runs/.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -44,14 +41,32 @@ pub struct OutputArgs {
     pub quiet: bool,
 }
 
+impl DirArgs {
+    /// The library's output options with `threads` worker threads (none: every CPU).
+    pub fn with_threads(self, threads: Option<usize>) -> OutputOptions {
+        OutputOptions {
+            threads,
+            out: self.out,
+            force: self.force,
+            resume: self.resume,
+            quiet: self.quiet,
+        }
+    }
+}
+
+/// The options every command that writes a result directory shares.
+#[derive(Clone, Debug, Default, clap::Args)]
+pub struct OutputArgs {
+    /// Worker threads; default: every logical CPU.
+    #[arg(long, value_parser = at_least_one)]
+    pub threads: Option<usize>,
+    /// Output directory, --force, --resume, --quiet.
+    #[command(flatten)]
+    pub dir: DirArgs,
+}
+
 impl From<OutputArgs> for OutputOptions {
     fn from(a: OutputArgs) -> Self {
-        Self {
-            threads: a.threads,
-            out: a.out,
-            force: a.force,
-            resume: a.resume,
-            quiet: a.quiet,
-        }
+        a.dir.with_threads(a.threads)
     }
 }

@@ -29,19 +29,10 @@ pub struct PerfArgs {
     /// Solver spec (the reference's: the exact diagonal solve of `selection`).
     #[arg(long, default_value = "diagonal")]
     pub solver: String,
-    /// Output directory; default: a new directory under results/runs/ (scripts/perf.sh
-    /// writes the committed results/perf).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write into a non-empty output directory (its earlier cases are removed).
-    #[arg(long, conflicts_with = "resume")]
-    pub force: bool,
-    /// Go on with a perf run in a non-empty --out: its complete cases are kept.
-    #[arg(long)]
-    pub resume: bool,
-    /// No progress lines.
-    #[arg(long, short)]
-    pub quiet: bool,
+    /// Output directory (scripts/perf.sh writes the committed results/perf), --force,
+    /// --resume, --quiet; the thread counts are the list above.
+    #[command(flatten)]
+    pub output: DirArgs,
 }
 
 impl From<PerfArgs> for PerfOptions {
@@ -54,13 +45,7 @@ impl From<PerfArgs> for PerfOptions {
             steps: a.steps,
             repeat: a.repeat,
             solver: a.solver,
-            output: OutputOptions {
-                threads: None,
-                out: a.out,
-                force: a.force,
-                resume: a.resume,
-                quiet: a.quiet,
-            },
+            output: a.output.with_threads(None),
         }
     }
 }
