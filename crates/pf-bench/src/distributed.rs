@@ -17,6 +17,20 @@ use crate::args::work::WorkArgs;
 use crate::cli::{Cli, Command};
 use crate::{Pfbench, announce, finished};
 
+/// The absolute form of the experiment directory `dir`.
+fn absolute(dir: &Path) -> Result<PathBuf> {
+    std::path::absolute(dir).with_context(|| format!("{}: cannot resolve", dir.display()))
+}
+
+/// Makes `dir`'s working directory (its `inputs/`, for a planned experiment) the process's.
+fn enter(dir: &Path, plan: &pf_schema::Plan) -> Result<()> {
+    if let Some(wd) = working_directory(dir, plan) {
+        std::env::set_current_dir(&wd)
+            .with_context(|| format!("{}: cannot enter the inputs folder", wd.display()))?;
+    }
+    Ok(())
+}
+
 /// Parses an experiment's command line as `pfbench` would.
 fn parse_experiment(args: &[String]) -> Result<Command> {
     let argv = std::iter::once("pfbench".to_string()).chain(args.iter().cloned());
@@ -54,25 +68,9 @@ impl Pfbench {
         );
         Ok(ExitCode::SUCCESS)
     }
-}
 
-/// The absolute form of the experiment directory `dir`.
-fn absolute(dir: &Path) -> Result<PathBuf> {
-    std::path::absolute(dir).with_context(|| format!("{}: cannot resolve", dir.display()))
-}
-
-/// Makes `dir`'s working directory (its `inputs/`, for a planned experiment) the process's.
-fn enter(dir: &Path, plan: &pf_schema::Plan) -> Result<()> {
-    if let Some(wd) = working_directory(dir, plan) {
-        std::env::set_current_dir(&wd)
-            .with_context(|| format!("{}: cannot enter the inputs folder", wd.display()))?;
-    }
-    Ok(())
-}
-
-/// `pfbench work DIR ...`: 0 when every selected case has its result (whatever its status),
-/// 1 when some are still incomplete.
-impl Pfbench {
+    /// `pfbench work DIR ...`: 0 when every selected case has its result (whatever its
+    /// status), 1 when some are still incomplete.
     pub(crate) fn work(&self, args: &WorkArgs) -> Result<ExitCode> {
         let dir = absolute(&args.dir)?;
         let plan = load_plan(&dir)?;
@@ -109,7 +107,7 @@ impl Pfbench {
         }
         eprintln!(
             "still not complete ({}): {} (a case that failed without a summary, ran elsewhere at \
-         the same time or was interrupted); run `pfbench work {} --missing` again",
+             the same time or was interrupted); run `pfbench work {} --missing` again",
             left.len(),
             left.join(" "),
             dir.display()
@@ -120,9 +118,7 @@ impl Pfbench {
     /// `pfbench collect DIR`: the planned experiment's report from its complete cases.
     pub(crate) fn collect(&self, dir: &Path, any_build: bool) -> Result<ExitCode> {
         let dir = absolute(dir)?;
-        let plan = load_plan(&dir)?;
-        check_build(&plan, any_build)?;
-        enter(&dir, &plan)?;
+        enter(&dir, &load_plan(&dir)?)?;
         announce(&commands::collect(
             &self.experiments,
             &dir,
