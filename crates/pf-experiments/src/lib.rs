@@ -33,8 +33,8 @@ pub use experiments::defaults::PAPER_SOLVERS;
 pub use experiments::diff::{Keyed, Sides, match_rows};
 pub use experiments::options::{
     BoundOptions, Grid, OutputOptions, Repeats, Taus, at_least_one, parse_formulation, parse_grid,
-    parse_positive, parse_relaxation, parse_repeats, parse_seconds, parse_share,
-    parse_stop_measure, parse_taus, parse_time_step,
+    parse_non_negative, parse_positive, parse_relaxation, parse_repeats, parse_seconds,
+    parse_share, parse_stop_measure, parse_taus, parse_time_step,
 };
 pub use experiments::perf::PerfOptions;
 pub use experiments::single_run::{RunOptions, run_single};

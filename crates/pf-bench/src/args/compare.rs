@@ -53,10 +53,10 @@ pub struct CompareArgs {
     #[arg(long, value_parser = parse_formulation)]
     pub formulation: Option<FormulationSpec>,
     /// Artifact bound: the largest mean density error of any step (fraction of rho0).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, value_parser = parse_share)]
     pub max_density_error: f64,
     /// Artifact bound: the mean final distance of the particles from the reference run's (d).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_parser = parse_non_negative)]
     pub max_deviation: f64,
     /// Threads, output directory, --force, --resume, --quiet.
     #[command(flatten)]

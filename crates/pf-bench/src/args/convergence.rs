@@ -20,7 +20,7 @@ pub struct ConvergenceArgs {
     #[arg(long)]
     pub reference: Option<String>,
     /// tau of the reference fixed point.
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value_t = 1e-10, value_parser = parse_non_negative)]
     pub reference_tau: f64,
     /// `K_max` of the reference fixed point.
     #[arg(long, default_value_t = 2000, value_parser = at_least_one)]

@@ -30,8 +30,8 @@ mod prelude {
     pub(super) use pf_experiments::ValidateOptions;
     pub(super) use pf_experiments::{
         BoundOptions, Grid, OutputOptions, Repeats, Taus, at_least_one, parse_formulation,
-        parse_grid, parse_positive, parse_relaxation, parse_repeats, parse_seconds, parse_share,
-        parse_stop_measure, parse_taus, parse_time_step,
+        parse_grid, parse_non_negative, parse_positive, parse_relaxation, parse_repeats,
+        parse_seconds, parse_share, parse_stop_measure, parse_taus, parse_time_step,
     };
     pub(super) use pf_experiments::{STABILITY_SOLVERS, StabilityOptions};
     pub(super) use pf_report::FrameFormat;

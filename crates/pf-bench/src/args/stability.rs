@@ -21,10 +21,10 @@ pub struct StabilityArgs {
     #[arg(long)]
     pub no_grid: bool,
     /// Bound on the mean density error over the second half of a run (fraction of rho0).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, value_parser = parse_share)]
     pub max_density_error: f64,
     /// Largest share of steps at `K_max` of a stable run.
-    #[arg(long, default_value_t = 0.25)]
+    #[arg(long, default_value_t = 0.25, value_parser = parse_share)]
     pub max_kmax_share: f64,
     /// The correction and speed-gain bounds (off by default, the paper's method).
     #[command(flatten)]

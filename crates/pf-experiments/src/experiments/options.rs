@@ -122,6 +122,14 @@ pub fn parse_share(text: &str) -> Result<f64, String> {
     }
 }
 
+/// Parses a finite number of at least 0 (a bound in d, a tolerance).
+pub fn parse_non_negative(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("'{text}' is not a number >= 0")),
+    }
+}
+
 /// Parses a positive number of seconds.
 pub fn parse_seconds(text: &str) -> Result<f64, String> {
     parse_positive(text).map_err(|_| format!("'{text}' is not a positive number of seconds"))
