@@ -38,6 +38,6 @@ pub use setup::SetupError;
 pub use solver::{
     Accelerator, GlobalSolver, InnerStats, PrepareContext, PrepareStats, SolveError, Solver,
 };
-pub use step::{Scheme, StepError, Stepper, StopMeasure, StopRule, TimeStepControl};
+pub use step::{Scheme, StartState, StepError, Stepper, StopMeasure, StopRule, TimeStepControl};
 pub use system::{Formulation, GlobalSystem};
 pub use walls::Walls;

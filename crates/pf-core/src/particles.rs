@@ -82,6 +82,31 @@ impl Fluid {
         Ok(Self { x, v, id })
     }
 
+    /// Particles at `x` with velocities `v` whose slots hold the stable ids `id` (a saved
+    /// state's memory order); refuses different lengths and ids that are not each of
+    /// `0..n` once.
+    pub fn with_ids(x: Vec<Vec3>, v: Vec<Vec3>, id: Vec<u32>) -> Result<Self, SetupError> {
+        let mut fluid = Self::new(x, v)?;
+        let mut seen = vec![false; fluid.len()];
+        for &k in &id {
+            match seen.get_mut(k as usize) {
+                Some(s) if !*s => *s = true,
+                _ => {
+                    return Err(SetupError::State {
+                        what: format!("fluid ids are not each of 0..{} once", fluid.len()),
+                    });
+                }
+            }
+        }
+        if id.len() != fluid.len() {
+            return Err(SetupError::State {
+                what: format!("{} fluid ids for {} particles", id.len(), fluid.len()),
+            });
+        }
+        fluid.id = id;
+        Ok(fluid)
+    }
+
     /// Positions, in memory order.
     pub fn positions(&self) -> &[Vec3] {
         &self.x
@@ -157,6 +182,17 @@ pub struct Boundary {
 }
 
 impl Boundary {
+    /// Boundary particles at `x` with their weights `psi` (a saved state, in grid order);
+    /// refuses a weight count other than one per particle.
+    pub fn new(x: Vec<Vec3>, psi: Vec<f64>) -> Result<Self, SetupError> {
+        if x.len() != psi.len() {
+            return Err(SetupError::State {
+                what: format!("{} boundary weights for {} particles", psi.len(), x.len()),
+            });
+        }
+        Ok(Self { x, psi })
+    }
+
     /// Positions, in the order of their grid cells.
     pub fn positions(&self) -> &[Vec3] {
         &self.x

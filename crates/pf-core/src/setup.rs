@@ -23,6 +23,13 @@ pub enum SetupError {
         /// Number of velocities.
         velocities: usize,
     },
+    /// A saved state whose arrays do not fit together: ids that are not a permutation of
+    /// the slots, or boundary weights not one per boundary particle.
+    #[error("the saved state's {what}")]
+    State {
+        /// What does not fit.
+        what: String,
+    },
     /// A particle position or velocity that is NaN or infinite.
     #[error("{set} particle {index} has a non-finite {quantity}")]
     NonFinite {

@@ -359,6 +359,24 @@ pub struct Stepper {
     obstacles: Vec<Arc<dyn Region>>,
 }
 
+/// Everything the next step reads from a stepper, bit for bit (docs/design.md §2.12): the
+/// fluid in its memory order with its ids, the boundary in grid order with its weights, the
+/// neighbour grid's domain (it grows with fluid that leaves it), the time and the steps done.
+/// Solver state (an accelerator's estimates) is not part of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StartState {
+    /// The fluid, in memory order.
+    pub fluid: Fluid,
+    /// The boundary, in the grid order of `domain`, with its `psi`.
+    pub boundary: Boundary,
+    /// The box the neighbour grid covers.
+    pub domain: Aabb,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps done.
+    pub steps: usize,
+}
+
 /// The first particle of `points` with a non-finite coordinate.
 fn first_non_finite(points: &[Vec3]) -> Option<usize> {
     points.iter().position(|p| !p.iter().all(|c| c.is_finite()))
@@ -437,6 +455,45 @@ impl Stepper {
             time: 0.0,
             obstacles: Vec::new(),
         })
+    }
+
+    /// The simulation that goes on from `state` (from [`Stepper::start_state`] of a stepper
+    /// with the same `scheme`): its next step is bitwise the step the saving stepper takes
+    /// with the same solver. Refuses what [`Stepper::new`] refuses, and a boundary that is
+    /// not in its domain's grid order.
+    pub fn resume(scheme: Scheme, state: StartState) -> Result<Self, SetupError> {
+        scheme.validate()?;
+        validate_state(&state.fluid, &state.boundary.x)?;
+        let mut search = NeighbourSearch::new(&state.domain, scheme.support())?;
+        let order = search.sort_boundary(&state.boundary.x);
+        if order.iter().enumerate().any(|(k, &o)| o as usize != k) {
+            return Err(SetupError::State {
+                what: "boundary is not in the grid order of its domain".into(),
+            });
+        }
+        Ok(Self {
+            kernel: CubicSpline::new(scheme.support()),
+            scheme,
+            fluid: state.fluid,
+            boundary: state.boundary,
+            search,
+            neighbours: Neighbours::default(),
+            work: Work::default(),
+            steps: state.steps,
+            time: state.time,
+            obstacles: Vec::new(),
+        })
+    }
+
+    /// Everything the next step reads (see [`StartState`]), to resume from.
+    pub fn start_state(&self) -> StartState {
+        StartState {
+            fluid: self.fluid.clone(),
+            boundary: self.boundary.clone(),
+            domain: *self.search.domain(),
+            time: self.time,
+            steps: self.steps,
+        }
     }
 
     /// The same simulation with solid obstacles: fluid particles a step carries inside one are

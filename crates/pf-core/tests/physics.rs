@@ -352,3 +352,102 @@ fn the_neighbour_grid_grows_with_fluid_that_flies_away() {
     let rest_moved = centroid(0..64) - rest.positions().iter().sum::<Vec3>() / 64.0;
     assert!(rest_moved.norm() < 1e-9, "{rest_moved:?}");
 }
+
+/// The bits of every coordinate of `values`.
+fn bits(values: &[Vec3]) -> Vec<u64> {
+    values
+        .iter()
+        .flat_map(|p| p.iter().map(|c| c.to_bits()))
+        .collect()
+}
+
+/// A stepper resumed from another's start state takes the same steps to the bit, after the
+/// grid has grown (a block flies away from one resting on a floor of boundary particles) and
+/// with the fluid in a sorted memory order; a state whose parts do not fit is refused.
+#[test]
+fn a_resumed_stepper_takes_the_same_steps_bit_for_bit() {
+    let s = scheme(9.81, Relaxation::NeighborCount, STOP);
+    let floor: Vec<Vec3> = (0..144)
+        .map(|k| {
+            Vec3::new(
+                (k % 12) as f64 * 0.05 - 0.1,
+                -0.05,
+                (k / 12) as f64 * 0.05 - 0.1,
+            )
+        })
+        .collect();
+    let rest = block(4, 0.05, Vec3::zeros());
+    let flying = block(3, 0.05, Vec3::new(15.0, 8.0, 0.0));
+    let x: Vec<Vec3> = rest
+        .positions()
+        .iter()
+        .copied()
+        .chain(
+            flying
+                .positions()
+                .iter()
+                .map(|p| p + Vec3::new(0.3, 0.1, 0.0)),
+        )
+        .collect();
+    let v: Vec<Vec3> = rest
+        .velocities()
+        .iter()
+        .chain(flying.velocities())
+        .copied()
+        .collect();
+    let fluid = jitter(&Fluid::new(x, v).unwrap(), 0.002, 0.01);
+    let mut original = Stepper::new(s.clone(), fluid, floor).unwrap();
+    let first = *original.grid_domain();
+    for _ in 0..30 {
+        original.step(&mut diagonal()).unwrap();
+    }
+    let saved = original.start_state();
+    assert_ne!(
+        saved.domain, first,
+        "the grid grew before the state was saved"
+    );
+    assert_ne!(
+        saved.fluid.ids(),
+        (0..91).collect::<Vec<u32>>(),
+        "memory order is sorted"
+    );
+    let mut resumed = Stepper::resume(s.clone(), saved.clone()).unwrap();
+    for _ in 0..5 {
+        let a = original.step(&mut diagonal()).unwrap();
+        let b = resumed.step(&mut diagonal()).unwrap();
+        assert_eq!(a.outer_iterations, b.outer_iterations);
+        assert_eq!(a.density_error_max.to_bits(), b.density_error_max.to_bits());
+        assert_eq!(
+            bits(original.fluid().positions()),
+            bits(resumed.fluid().positions())
+        );
+        assert_eq!(
+            bits(original.fluid().velocities()),
+            bits(resumed.fluid().velocities())
+        );
+        assert_eq!(original.fluid().ids(), resumed.fluid().ids());
+        assert_eq!(original.time().to_bits(), resumed.time().to_bits());
+    }
+    let mut shuffled = saved.clone();
+    shuffled.boundary = pf_core::Boundary::new(
+        saved.boundary.positions().iter().rev().copied().collect(),
+        saved.boundary.psi().iter().rev().copied().collect(),
+    )
+    .unwrap();
+    assert!(matches!(
+        Stepper::resume(s.clone(), shuffled),
+        Err(SetupError::State { .. })
+    ));
+    let repeated = vec![0; 91];
+    let x = saved.fluid.positions().to_vec();
+    let v = saved.fluid.velocities().to_vec();
+    assert!(matches!(
+        Fluid::with_ids(x, v, repeated),
+        Err(SetupError::State { .. })
+    ));
+    let psi = vec![1.0; 3];
+    assert!(matches!(
+        pf_core::Boundary::new(vec![Vec3::zeros(); 2], psi),
+        Err(SetupError::State { .. })
+    ));
+}
