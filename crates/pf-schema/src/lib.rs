@@ -32,6 +32,7 @@ pub use diff::{DiffReport, DiffRow, DiffSide, Verdict as DiffVerdict};
 pub use figures::{RunFigures, mean, median};
 pub use metadata::{MachineState, Metadata, distinct, peak_rss_mib};
 pub use output::dir::{create_result_dir, path_safe, scratch_dir};
+pub use output::error::FileError;
 pub use output::files::{
     read_positions, read_text, rename_into_place, temporary_beside, write_atomic, write_csv,
     write_json, write_positions,
@@ -41,7 +42,7 @@ pub use output::inputs::{INPUTS, copy_inputs};
 pub use output::steps_csv::{StepsCsv, read_steps};
 pub use perf::{PerfFailure, PerfReport, PerfRow};
 pub use plan::{Case, GaugeSpec, Plan, PlanOrigin, SceneOverrides, SceneSource, Stop, Task};
-pub use read::{from_text, read};
+pub use read::{ReadError, from_text, read};
 pub use spread::Spread;
 pub use stability::{
     CaseInfo, StabilityBounds, StabilityReport, StabilityResult, Verdict as StabilityVerdict, find,

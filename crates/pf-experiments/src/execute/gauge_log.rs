@@ -46,7 +46,7 @@ impl<'a> GaugeLog<'a> {
         for (h, gauge) in self.heights.iter_mut().zip(&self.gauges) {
             *h = gauge.height(x, &kernel, volume);
         }
-        self.csv.push(stepper.time(), &self.heights)
+        Ok(self.csv.push(stepper.time(), &self.heights)?)
     }
 }
 

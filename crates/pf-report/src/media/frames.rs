@@ -69,7 +69,7 @@ impl FrameFormat {
             FrameFormat::Vtk => vtk_bytes(frame),
             FrameFormat::Ply => ply_bytes(frame),
         };
-        write_atomic(path, &bytes)
+        Ok(write_atomic(path, &bytes)?)
     }
 }
 

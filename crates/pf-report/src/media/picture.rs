@@ -208,7 +208,7 @@ pub fn render_png(path: &Path, picture: &Picture, framing: &Framing) -> Result<(
         area.present()
             .map_err(|e| anyhow!("{}: cannot write the PNG: {e:?}", tmp.display()))?;
     }
-    rename_into_place(&tmp, path)
+    Ok(rename_into_place(&tmp, path)?)
 }
 
 /// An animated GIF being written frame by frame.

@@ -3,24 +3,23 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use super::error::FileError;
 
 /// Creates the result directory `dir`: it must not exist, or be empty, unless `force`.
-pub fn create_result_dir(dir: &Path, force: bool) -> Result<()> {
+pub fn create_result_dir(dir: &Path, force: bool) -> Result<(), FileError> {
     if dir.exists() {
         let empty = std::fs::read_dir(dir)
-            .with_context(|| format!("{}: cannot read the output directory", dir.display()))?
+            .map_err(FileError::io(dir, "cannot read the output directory"))?
             .next()
             .is_none();
         if !empty && !force {
-            bail!(
-                "{}: the output directory exists and is not empty; pass --force to overwrite",
-                dir.display()
-            );
+            return Err(FileError::invalid(
+                dir,
+                "the output directory exists and is not empty; pass --force to overwrite",
+            ));
         }
     }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create the output directory", dir.display()))
+    std::fs::create_dir_all(dir).map_err(FileError::io(dir, "cannot create the output directory"))
 }
 
 /// `name` with every character but ASCII letters, digits and `-_.=+` replaced by `_`, for a

@@ -2,25 +2,27 @@
 //! renamed into place, so a reader never sees half a file. JSON reports, CSV exports from
 //! serde row structs, and raw positions.
 
-use std::io::Write;
 use std::path::Path;
 
-use anyhow::{Context, Result};
 use pf_core::Vec3;
 use serde::Serialize;
+
+use super::error::FileError;
+
+type Result<T> = std::result::Result<T, FileError>;
 
 /// Writes `contents` to `path` atomically (a temporary file in the same directory, renamed).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
     tmp_name.push(".tmp");
     let tmp = path.with_file_name(tmp_name);
-    std::fs::write(&tmp, contents).with_context(|| format!("{}: cannot write", tmp.display()))?;
+    std::fs::write(&tmp, contents).map_err(FileError::io(&tmp, "cannot write"))?;
     rename_into_place(&tmp, path)
 }
 
 /// The text of `path`; an error names the file.
 pub fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
+    std::fs::read_to_string(path).map_err(FileError::io(path, "cannot read"))
 }
 
 /// A temporary name beside `path` that keeps its extension (`plot.png` -> `plot.tmp.png`),
@@ -36,29 +38,29 @@ pub fn temporary_beside(path: &Path) -> std::path::PathBuf {
 
 /// Moves a complete temporary file onto `path`.
 pub fn rename_into_place(tmp: &Path, path: &Path) -> Result<()> {
-    std::fs::rename(tmp, path)
-        .with_context(|| format!("{}: cannot rename into place", path.display()))
+    std::fs::rename(tmp, path).map_err(FileError::io(path, "cannot rename into place"))
 }
 
 /// Writes any serialisable value as pretty JSON, atomically.
 pub fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
-    let mut text = serde_json::to_vec_pretty(value)
-        .with_context(|| format!("{}: cannot serialise the report", path.display()))?;
-    text.write_all(b"\n")?;
+    let mut text = serde_json::to_vec_pretty(value).map_err(|source| FileError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    text.push(b'\n');
     write_atomic(path, &text)
 }
 
 /// Writes a CSV file atomically from serde rows (the header from the row type's fields).
 pub fn write_csv<T: Serialize>(path: &Path, rows: impl IntoIterator<Item = T>) -> Result<()> {
-    let shown = path.display();
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.serialize(row)
-            .with_context(|| format!("{shown}: cannot write"))?;
+            .map_err(FileError::csv(path, "cannot write"))?;
     }
     let bytes = w
         .into_inner()
-        .map_err(|e| anyhow::anyhow!("{shown}: cannot write: {e}"))?;
+        .map_err(|e| FileError::io(path, "cannot write")(e.into_error()))?;
     write_atomic(path, &bytes)
 }
 
@@ -74,13 +76,13 @@ pub fn write_positions(path: &Path, x: &[Vec3]) -> Result<()> {
 
 /// Reads positions written by [`write_positions`].
 pub fn read_positions(path: &Path) -> Result<Vec<Vec3>> {
-    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let bytes = std::fs::read(path).map_err(FileError::io(path, "cannot read"))?;
     if bytes.len() % 24 != 0 {
-        anyhow::bail!(
-            "{}: {} bytes is not a whole number of positions (24 bytes each)",
-            path.display(),
+        let why = format!(
+            "{} bytes is not a whole number of positions (24 bytes each)",
             bytes.len()
         );
+        return Err(FileError::invalid(path, why));
     }
     let value = |c: &[u8]| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]));
     Ok(bytes

@@ -4,7 +4,9 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use super::error::FileError;
+
+type Result<T> = std::result::Result<T, FileError>;
 
 /// The file a case with gauges writes.
 pub const GAUGES_CSV: &str = "gauges.csv";
@@ -12,22 +14,21 @@ pub const GAUGES_CSV: &str = "gauges.csv";
 /// Writes `gauges.csv` row by row.
 pub struct GaugesCsv {
     writer: csv::Writer<std::fs::File>,
-    path: String,
+    path: std::path::PathBuf,
 }
 
 impl GaugesCsv {
     /// Creates the file with its header: `time_s` and the gauges' names.
     pub fn create(path: &Path, names: &[String]) -> Result<Self> {
-        let shown = path.display().to_string();
         let mut writer =
-            csv::Writer::from_path(path).with_context(|| format!("{shown}: cannot create"))?;
+            csv::Writer::from_path(path).map_err(FileError::csv(path, "cannot create"))?;
         let header = std::iter::once("time_s").chain(names.iter().map(String::as_str));
         writer
             .write_record(header)
-            .with_context(|| format!("{shown}: cannot write"))?;
+            .map_err(FileError::csv(path, "cannot write"))?;
         Ok(Self {
             writer,
-            path: shown,
+            path: path.to_path_buf(),
         })
     }
 
@@ -37,7 +38,7 @@ impl GaugesCsv {
         self.writer
             .write_record(row.map(|v| v.to_string()))
             .and_then(|()| Ok(self.writer.flush()?))
-            .with_context(|| format!("{}: cannot write", self.path))
+            .map_err(FileError::csv(&self.path, "cannot write"))
     }
 }
 
@@ -54,14 +55,12 @@ pub struct GaugeSeries {
 
 /// Reads a `gauges.csv`.
 pub fn read_gauges(path: &Path) -> Result<GaugeSeries> {
-    let shown = path.display();
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("{shown}: cannot read"))?;
+    let mut reader = csv::Reader::from_path(path).map_err(FileError::csv(path, "cannot read"))?;
     let header = reader
         .headers()
-        .with_context(|| format!("{shown}: cannot read the header"))?;
+        .map_err(FileError::csv(path, "cannot read the header"))?;
     if header.get(0) != Some("time_s") {
-        bail!("{shown}: the first column must be time_s");
+        return Err(FileError::invalid(path, "the first column must be time_s"));
     }
     let names: Vec<String> = header.iter().skip(1).map(str::to_string).collect();
     let mut series = GaugeSeries {
@@ -70,19 +69,24 @@ pub fn read_gauges(path: &Path) -> Result<GaugeSeries> {
         times: Vec::new(),
     };
     for (k, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("{shown}: row {}", k + 1))?;
+        let record = record.map_err(FileError::csv(path, format!("row {}", k + 1)))?;
         let values: Vec<f64> = record
             .iter()
             .map(|v| v.parse::<f64>())
-            .collect::<Result<_, _>>()
-            .with_context(|| format!("{shown}: row {}: not a number", k + 1))?;
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|source| FileError::Number {
+                path: path.to_path_buf(),
+                row: k + 1,
+                source,
+            })?;
         if values.len() != series.names.len() + 1 {
-            bail!(
-                "{shown}: row {}: {} values, expected {}",
+            let why = format!(
+                "row {}: {} values, expected {}",
                 k + 1,
                 values.len(),
                 series.names.len() + 1
             );
+            return Err(FileError::invalid(path, why));
         }
         series.times.push(values[0]);
         for (g, h) in values[1..].iter().enumerate() {

@@ -5,7 +5,9 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use super::error::FileError;
+
+type Result<T> = std::result::Result<T, FileError>;
 
 /// The folder of an experiment directory that holds its inputs.
 pub const INPUTS: &str = "inputs";
@@ -21,8 +23,7 @@ pub fn copy_inputs(dir: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
         .map(|f| Ok((normalized(f)?, f)))
         .collect::<Result<_>>()?;
     let inputs = dir.join(INPUTS);
-    std::fs::create_dir_all(&inputs)
-        .with_context(|| format!("{}: cannot create", inputs.display()))?;
+    std::fs::create_dir_all(&inputs).map_err(FileError::io(&inputs, "cannot create"))?;
     pairs.sort();
     pairs.dedup();
     let (list, given): (Vec<PathBuf>, Vec<&PathBuf>) = pairs.into_iter().unzip();
@@ -31,18 +32,15 @@ pub fn copy_inputs(dir: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>> {
         // The folders of the path as the plan names it (`a/../b.json` needs `inputs/a`).
         for path in [target.clone(), dir.join(INPUTS).join(given)] {
             let folder = path.parent().unwrap_or(dir);
-            std::fs::create_dir_all(folder)
-                .with_context(|| format!("{}: cannot create", folder.display()))?;
+            std::fs::create_dir_all(folder).map_err(FileError::io(folder, "cannot create"))?;
         }
         if same_file(file, &target) {
             continue;
         }
-        std::fs::copy(file, &target).with_context(|| {
-            format!(
-                "cannot copy the input {} to {}",
-                file.display(),
-                target.display()
-            )
+        std::fs::copy(file, &target).map_err(|source| FileError::Copy {
+            from: file.clone(),
+            to: target.clone(),
+            source,
         })?;
     }
     let mut list = list;
@@ -65,12 +63,14 @@ fn normalized(file: &Path) -> Result<PathBuf> {
             Component::Normal(p) => out.push(p),
             Component::CurDir => {}
             Component::ParentDir if out.pop() => {}
-            _ => bail!(
-                "{}: a planned experiment's inputs must be paths below the working directory \
-                 (the plan copies them to DIR/inputs/ under the same path and runs from there); \
-                 give it as a relative path that stays below it",
-                file.display()
-            ),
+            _ => {
+                return Err(FileError::invalid(
+                    file,
+                    "a planned experiment's inputs must be paths below the working directory \
+                     (the plan copies them to DIR/inputs/ under the same path and runs from \
+                     there); give it as a relative path that stays below it",
+                ));
+            }
         }
     }
     Ok(out)

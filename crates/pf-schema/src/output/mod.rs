@@ -2,6 +2,7 @@
 //! per-step CSV, the gauges' CSV. Knows nothing of experiments.
 
 pub(crate) mod dir;
+pub(crate) mod error;
 pub(crate) mod files;
 pub(crate) mod gauges_csv;
 pub(crate) mod inputs;

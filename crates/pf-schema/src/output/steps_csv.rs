@@ -3,25 +3,24 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
-
+use super::error::FileError;
 use crate::steps::StepRow;
+
+type Result<T> = std::result::Result<T, FileError>;
 
 /// Writes `steps.csv` row by row.
 pub struct StepsCsv {
     writer: csv::Writer<std::fs::File>,
-    path: String,
+    path: std::path::PathBuf,
 }
 
 impl StepsCsv {
     /// Creates the file (the header comes with the first row).
     pub fn create(path: &Path) -> Result<Self> {
-        let shown = path.display().to_string();
-        let writer =
-            csv::Writer::from_path(path).with_context(|| format!("{shown}: cannot create"))?;
+        let writer = csv::Writer::from_path(path).map_err(FileError::csv(path, "cannot create"))?;
         Ok(Self {
             writer,
-            path: shown,
+            path: path.to_path_buf(),
         })
     }
 
@@ -30,17 +29,16 @@ impl StepsCsv {
         self.writer
             .serialize(row)
             .and_then(|()| Ok(self.writer.flush()?))
-            .with_context(|| format!("{}: cannot write", self.path))
+            .map_err(FileError::csv(&self.path, "cannot write"))
     }
 }
 
 /// Reads a `steps.csv`.
 pub fn read_steps(path: &Path) -> Result<Vec<StepRow>> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let mut reader = csv::Reader::from_path(path).map_err(FileError::csv(path, "cannot read"))?;
     reader
         .deserialize()
         .enumerate()
-        .map(|(k, row)| row.with_context(|| format!("{}: row {}", path.display(), k + 1)))
+        .map(|(k, row)| row.map_err(FileError::csv(path, format!("row {}", k + 1))))
         .collect()
 }
