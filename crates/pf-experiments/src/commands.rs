@@ -33,7 +33,7 @@ pub fn plot(experiments: &Experiments, dir: &Path) -> Result<Vec<PathBuf>> {
 /// `pfbench report DIR`: the page of the report in `dir`, or of every result directory
 /// below it and `dir/index.html` linking them; returns the pages written.
 pub fn report(experiments: &Experiments, dir: &Path) -> Result<Vec<PathBuf>> {
-    write_reports(dir, experiments)
+    Ok(write_reports(dir, experiments)?)
 }
 
 /// The experiment and report file a diff side names: a result directory, its report file,

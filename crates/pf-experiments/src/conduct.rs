@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context as _, Result, anyhow, bail};
-use pf_report::{ReportContent, write_report_page};
+use pf_report::{ReportContent, ReportError, write_report_page};
 use pf_schema::DiffReport;
 use pf_schema::Metadata;
 use pf_schema::PlanOrigin;
@@ -75,7 +75,7 @@ pub trait AnyExperiment: Send + Sync {
     /// Plans, runs or collects with `options` (the experiment's options as JSON).
     fn conduct(&self, options: Value, mode: Mode, env: &Env) -> Result<Conducted>;
     /// The report in `dir` as its page shows it.
-    fn content(&self, dir: &Path) -> Result<ReportContent>;
+    fn content(&self, dir: &Path) -> Result<ReportContent, ReportError>;
     /// Two of its report files row by row; an error when it defines no such comparison.
     fn diff(&self, old: &Path, new: &Path) -> Result<DiffReport>;
 }
@@ -95,7 +95,7 @@ impl<E: Experiment> AnyExperiment for E {
         conduct(self, options, mode, env)
     }
 
-    fn content(&self, dir: &Path) -> Result<ReportContent> {
+    fn content(&self, dir: &Path) -> Result<ReportContent, ReportError> {
         let report: E::Report = read(&dir.join(self.report_file()))?;
         Ok(ReportContent {
             experiment: self.name().to_string(),

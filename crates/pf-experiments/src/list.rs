@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use anyhow::{Result, anyhow};
-use pf_report::{ReportContent, ReportReader};
+use pf_report::{ReportContent, ReportError, ReportReader};
 
 use crate::conduct::AnyExperiment;
 use crate::experiment::Experiment;
@@ -73,7 +73,7 @@ impl Experiments {
 }
 
 impl ReportReader for Experiments {
-    fn report_in(&self, dir: &Path) -> Option<Result<ReportContent>> {
+    fn report_in(&self, dir: &Path) -> Option<Result<ReportContent, ReportError>> {
         self.of_dir(dir).map(|e| e.content(dir))
     }
 

@@ -11,7 +11,6 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, anyhow};
 use plotters::chart::ChartContext;
 use plotters::coord::Shift;
 use plotters::coord::combinators::WithKeyPoints;
@@ -21,6 +20,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::charts::axes::{log_label, log_ticks, padded, plain_log_labels, short};
+use super::error::{ReportError, Result};
 use super::font::register_font;
 use pf_schema::{rename_into_place, temporary_beside, write_atomic};
 
@@ -417,7 +417,7 @@ pub fn write_chart(dir: &Path, chart: &Chart) -> Result<[PathBuf; 2]> {
         let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
         draw_chart(&root, chart)?;
         root.present()
-            .map_err(|e| anyhow!("{}: cannot write: {e}", png_tmp.display()))?;
+            .map_err(|e| ReportError::output(&png_tmp, format!("cannot write: {e}")))?;
     }
     rename_into_place(&png_tmp, &png)?;
     let mut text = String::new();
@@ -425,18 +425,18 @@ pub fn write_chart(dir: &Path, chart: &Chart) -> Result<[PathBuf; 2]> {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
         draw_chart(&root, chart)?;
         root.present()
-            .map_err(|e| anyhow!("{}: cannot draw: {e}", svg.display()))?;
+            .map_err(|e| ReportError::output(&svg, format!("cannot draw: {e}")))?;
     }
     write_atomic(&svg, text.as_bytes())?;
     Ok([png, svg])
 }
 
-/// A drawing error as an anyhow error.
-fn drawing_error<E>(e: DrawingAreaErrorKind<E>) -> anyhow::Error
+/// A drawing error as a report error.
+fn drawing_error<E>(e: DrawingAreaErrorKind<E>) -> ReportError
 where
     E: std::error::Error + Send + Sync,
 {
-    anyhow!("drawing failed: {e:?}")
+    ReportError::draw(e)
 }
 
 /// `chart` with what cannot be drawn left out: non-finite points and bars, and on a log

@@ -4,6 +4,7 @@
 mod chart;
 mod charts;
 mod csv_rows;
+mod error;
 mod font;
 mod html;
 mod markdown;
@@ -19,6 +20,7 @@ pub use charts::validation::validation_charts;
 pub use csv_rows::{
     convergence_rows, perf_rows, stability_rows, sweep_rows, table_rows, validation_rows,
 };
+pub use error::ReportError;
 pub use font::register_font;
 pub use markdown::compare::{table_markdown, table1_markdown};
 pub use markdown::convergence::convergence_markdown;

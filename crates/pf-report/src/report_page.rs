@@ -4,11 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
-
 use super::chart::{Chart, write_chart};
+use super::error::{ReportError, Result};
 use super::html::{InlinePlot, Page, page_html};
-use pf_schema::Metadata;
+use pf_schema::{FileError, Metadata};
 use pf_schema::{read_text, write_atomic};
 
 /// The page's name in every result directory.
@@ -34,7 +33,7 @@ pub struct ReportContent {
 /// How the pages find the report of a directory (the experiments' list answers).
 pub trait ReportReader {
     /// The report in `dir`, if it holds one.
-    fn report_in(&self, dir: &Path) -> Option<Result<ReportContent>>;
+    fn report_in(&self, dir: &Path) -> Option<Result<ReportContent, ReportError>>;
     /// The report files looked for, for an error message.
     fn report_files(&self) -> String;
 }
@@ -56,7 +55,11 @@ fn plots(dir: &Path, charts: &[Chart]) -> Result<Vec<InlinePlot>> {
 /// The entries of `dir` (an error names it).
 fn entries(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(std::fs::read_dir(dir)
-        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", dir.display()))?
+        .map_err(|source| FileError::Io {
+            path: dir.to_path_buf(),
+            action: "cannot read",
+            source,
+        })?
         .flatten()
         .map(|e| e.path())
         .collect())
@@ -126,10 +129,10 @@ pub fn write_report_page(dir: &Path, content: Option<ReportContent>) -> Result<P
     let path = dir.join(INDEX_HTML);
     let Some(content) = content else {
         if !dir.join(README).is_file() {
-            bail!(
-                "{}: no report or README.md (not a result directory)",
-                dir.display()
-            );
+            return Err(ReportError::NotAResultDir {
+                path: dir.to_path_buf(),
+                looked_for: "report".to_string(),
+            });
         }
         let page = notes_page(dir)?;
         write_atomic(&path, page_html(&page).as_bytes())?;
@@ -163,11 +166,10 @@ pub fn write_report_page(dir: &Path, content: Option<ReportContent>) -> Result<P
 fn page_of(dir: &Path, reports: &dyn ReportReader) -> Result<PageWritten> {
     let content = reports.report_in(dir).transpose()?;
     if content.is_none() && !dir.join(README).is_file() {
-        bail!(
-            "{}: no {} or README.md (not a result directory)",
-            dir.display(),
-            reports.report_files()
-        );
+        return Err(ReportError::NotAResultDir {
+            path: dir.to_path_buf(),
+            looked_for: reports.report_files(),
+        });
     }
     write_report_page(dir, content)
 }
@@ -214,7 +216,9 @@ pub(crate) fn write_report_tree(root: &Path, reports: &dyn ReportReader) -> Resu
         written.push(page.path);
     }
     if written.is_empty() {
-        bail!("{}: no result directory below it", root.display());
+        return Err(ReportError::NoResultDirs {
+            path: root.to_path_buf(),
+        });
     }
     let readme = match root.join(README) {
         path if path.is_file() => read_text(&path)?,

@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
 use pf_core::{Stepper, Vec3};
 
-use pf_schema::write_atomic;
+use pf_schema::{FileError, write_atomic};
+
+use crate::error::{ReportError, Result};
 
 /// One frame of particles, in stable-id order.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -160,9 +161,15 @@ fn vectors(v: Vec<f64>) -> Vec<Vec3> {
 
 /// Reads a frame written by [`FrameFormat::write`].
 pub fn read_frame(path: &Path) -> Result<Frame> {
-    let bytes = std::fs::read(path)
-        .with_context(|| format!("{}: cannot read the frame", path.display()))?;
-    let bad = || anyhow::anyhow!("{}: not a pfbench frame", path.display());
+    let bytes = std::fs::read(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        action: "cannot read the frame",
+        source,
+    })?;
+    let bad = || ReportError::Frame {
+        path: path.to_path_buf(),
+        why: "not a pfbench frame",
+    };
     let count = |key: &str| -> Result<usize> {
         let text = String::from_utf8_lossy(&bytes[..bytes.len().min(1024)]);
         let line = text.lines().find(|l| l.starts_with(key)).ok_or_else(bad)?;
@@ -186,7 +193,10 @@ pub fn read_frame(path: &Path) -> Result<Frame> {
         let body = after_line(&bytes, 0, "end_header").ok_or_else(bad)?;
         let record = 7 * 8 + 4;
         if bytes.len() < body + n * record {
-            bail!("{}: truncated PLY frame", path.display());
+            return Err(ReportError::Frame {
+                path: path.to_path_buf(),
+                why: "truncated PLY frame",
+            });
         }
         let mut f = Frame::default();
         for i in 0..n {

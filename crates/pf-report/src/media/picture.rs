@@ -4,11 +4,11 @@
 
 use std::path::Path;
 
-use anyhow::{Result, anyhow};
 use pf_core::{Aabb, Vec3};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::error::{ReportError, Result};
 use crate::font::register_font;
 use pf_schema::{rename_into_place, temporary_beside};
 
@@ -105,7 +105,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
     max_speed: f64,
     margin: f64,
 ) -> Result<()> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e:?}");
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| ReportError::draw(e);
     let (w, h) = area.dim_in_pixel();
     let (bx, by0, by1) = (
         w as i32 - 70,
@@ -138,7 +138,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     framing: &Framing,
 ) -> Result<()> {
     register_font();
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing failed: {e:?}");
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| ReportError::draw(e);
     area.fill(&WHITE).map_err(err)?;
     let (w, h) = area.dim_in_pixel();
     let bar = 90.0;
@@ -206,7 +206,7 @@ pub fn render_png(path: &Path, picture: &Picture, framing: &Framing) -> Result<(
         let area = BitMapBackend::new(&tmp, SIZE).into_drawing_area();
         draw(&area, picture, framing)?;
         area.present()
-            .map_err(|e| anyhow!("{}: cannot write the PNG: {e:?}", tmp.display()))?;
+            .map_err(|e| ReportError::output(&tmp, format!("cannot write the PNG: {e:?}")))?;
     }
     Ok(rename_into_place(&tmp, path)?)
 }
@@ -214,17 +214,17 @@ pub fn render_png(path: &Path, picture: &Picture, framing: &Framing) -> Result<(
 /// An animated GIF being written frame by frame.
 pub struct Gif<'a> {
     area: DrawingArea<BitMapBackend<'a>, Shift>,
-    path: String,
+    path: &'a Path,
 }
 
 impl<'a> Gif<'a> {
     /// Starts a GIF at `path` showing a frame every `delay_ms`.
     pub fn create(path: &'a Path, delay_ms: u32) -> Result<Self> {
         let backend = BitMapBackend::gif(path, (SIZE.0 / 2 * 3 / 2, SIZE.1 / 2 * 3 / 2), delay_ms)
-            .map_err(|e| anyhow!("{}: cannot create the GIF: {e:?}", path.display()))?;
+            .map_err(|e| ReportError::output(path, format!("cannot create the GIF: {e:?}")))?;
         Ok(Self {
             area: backend.into_drawing_area(),
-            path: path.display().to_string(),
+            path,
         })
     }
 
@@ -233,6 +233,6 @@ impl<'a> Gif<'a> {
         draw(&self.area, picture, framing)?;
         self.area
             .present()
-            .map_err(|e| anyhow!("{}: cannot write a GIF frame: {e:?}", self.path))
+            .map_err(|e| ReportError::output(self.path, format!("cannot write a GIF frame: {e:?}")))
     }
 }
