@@ -39,9 +39,12 @@ impl GlobalSolver for HalfJacobi {
             x.iter_mut().enumerate().for_each(half_step);
         }
         let iterations = self.sweeps;
+        // What it read, for the counted work: per sweep a product and three vectors.
+        let reads = iterations as u64 * (system.apply_reads() + 3 * x.len() as u64);
         Ok(InnerStats {
             iterations,
             residual: f64::NAN,
+            reads,
         })
     }
 }

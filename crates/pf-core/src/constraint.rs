@@ -7,6 +7,7 @@
 
 use rayon::prelude::*;
 
+use crate::WorkCount;
 use crate::activity::{Activity, Proof, Reference};
 use crate::density::DensitySum;
 #[cfg(test)]
@@ -55,6 +56,8 @@ pub struct Projections {
     start: Vec<u32>,
     /// The neighbour moves of the active constraints of each chunk.
     moves: Vec<Vec<Vec3>>,
+    /// The work of each chunk's projections (docs/design.md §5.12).
+    work: Vec<WorkCount>,
 }
 
 impl Projections {
@@ -65,6 +68,7 @@ impl Projections {
         let mut out = Self {
             start: vec![0; own.len()],
             moves: vec![Vec::new(); own.len().div_ceil(ROW_CHUNK)],
+            work: Vec::new(),
             active: own.iter().map(Option::is_some).collect(),
             own: own.iter().map(|o| o.unwrap_or_else(Vec3::zeros)).collect(),
         };
@@ -77,6 +81,16 @@ impl Projections {
             buffer.extend_from_slice(&per_edge[fluid.range(i)]);
         }
         out
+    }
+
+    /// The work of the local step that made these projections: its density sums, position
+    /// updates and their reads (docs/design.md §5.12).
+    pub fn work(&self) -> WorkCount {
+        let mut total = WorkCount::default();
+        for chunk in &self.work {
+            total += *chunk;
+        }
+        total
     }
 
     /// Whether constraint `i` moved its particles.
@@ -143,23 +157,26 @@ impl ConstraintSet<'_> {
         out.active.resize(n, false);
         out.start.resize(n, 0);
         out.moves.resize_with(n.div_ceil(ROW_CHUNK), Vec::new);
+        out.work.resize(n.div_ceil(ROW_CHUNK), WorkCount::default());
         out.own
             .par_chunks_mut(ROW_CHUNK)
             .zip(out.active.par_chunks_mut(ROW_CHUNK))
             .zip(out.start.par_chunks_mut(ROW_CHUNK))
-            .zip(out.moves.par_iter_mut())
+            .zip(out.moves.par_iter_mut().zip(out.work.par_iter_mut()))
             .zip(references.par_chunks_mut(ROW_CHUNK))
             .enumerate()
             .for_each_init(
                 Vec::new,
-                |grad, (c, ((((own, active), start), moves), refs))| {
+                |grad, (c, ((((own, active), start), (moves, work)), refs))| {
                     moves.clear();
+                    *work = WorkCount::default();
                     let rows = own.iter_mut().zip(active).zip(start).zip(refs);
                     for (k, (((own, active), start), reference)) in rows.enumerate() {
                         *start = moves.len() as u32;
                         let i = c * ROW_CHUNK + k;
                         let known = (&proof, reference);
-                        let moved = self.project_one(params, i, x, known, moves, grad);
+                        let scratch = (&mut *moves, &mut *grad, &mut *work);
+                        let moved = self.project_one(params, i, x, known, scratch);
                         *active = moved.is_some();
                         *own = moved.unwrap_or_else(Vec3::zeros);
                     }
@@ -189,15 +206,14 @@ impl ConstraintSet<'_> {
     /// Projects constraint `i`: returns the displacement of i, or `None` when the constraint
     /// is inactive (proved so from its reference by `proof`, or by its density sum, which
     /// then becomes the reference); when active, appends the displacements of its fluid
-    /// neighbours to `moves`. `grad` is scratch.
+    /// neighbours to `moves`. `grad` is scratch; `work` counts what it did.
     fn project_one(
         &self,
         params: &LocalProjection,
         i: usize,
         x: &[Vec3],
         (proof, reference): (&Proof, &mut Reference),
-        moves: &mut Vec<Vec3>,
-        grad: &mut Vec<Vec3>,
+        (moves, grad, work): (&mut Vec<Vec3>, &mut Vec<Vec3>, &mut WorkCount),
     ) -> Option<Vec3> {
         let nb = self.neighbours;
         let fluid = nb.fluid.row(i);
@@ -209,6 +225,9 @@ impl ConstraintSet<'_> {
         if proof.proves_inactive(i, fluid.len(), reference, row_path) {
             return None;
         }
+        let row = (fluid.len() + boundary.len()) as u64;
+        work.density_sums += 1;
+        work.local_reads += row;
         let rho = self.density_at(&xi, fluid, boundary, |_, j| x[j]);
         *reference = proof.reference(i, rho, row_path);
         let mut c = violation(rho);
@@ -241,6 +260,8 @@ impl ConstraintSet<'_> {
                 let gw = self.kernel.grad(&(pi - self.boundary_x[b as usize]));
                 grad_i += (self.psi[b as usize] / self.rest_density) * gw;
             }
+            work.projection_updates += 1;
+            work.local_reads += row + fluid.len() as u64;
             let lambda = -c / (grad_i.norm_squared() + norm2 + params.epsilon);
             own += (lambda * scale(i)) * grad_i;
             for ((&j, d), g) in fluid.iter().zip(disp.iter_mut()).zip(grad.iter()) {
@@ -249,6 +270,8 @@ impl ConstraintSet<'_> {
             if update == params.max_iterations {
                 break;
             }
+            work.density_sums += 1;
+            work.local_reads += row;
             let rho = self.density_at(&(xi + own), fluid, boundary, |k, j| x[j] + disp[k]);
             c = violation(rho);
             if c <= params.tolerance {

@@ -34,6 +34,7 @@ impl GlobalSolver for DiagonalSolve {
         Ok(InnerStats {
             iterations: 1,
             residual: 0.0,
+            reads: x.len() as u64,
         })
     }
 }

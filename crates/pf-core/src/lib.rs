@@ -23,6 +23,7 @@ pub mod solver;
 pub mod step;
 pub mod system;
 pub mod walls;
+pub mod work_count;
 
 /// A position, velocity or displacement in 3D (SI units).
 pub type Vec3 = nalgebra::Vector3<f64>;
@@ -41,3 +42,4 @@ pub use solver::{
 pub use step::{Scheme, StartState, StepError, Stepper, StopMeasure, StopRule, TimeStepControl};
 pub use system::{Formulation, GlobalSystem};
 pub use walls::Walls;
+pub use work_count::WorkCount;

@@ -3,6 +3,8 @@
 
 use std::time::{Duration, Instant};
 
+use crate::WorkCount;
+
 /// How a time step ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StepStatus {
@@ -75,6 +77,8 @@ pub struct StepRecord {
     /// Particles whose speed the bound `max_speed_gain` held at the end of the step (0
     /// without the bound).
     pub speed_capped: usize,
+    /// The step's counted work (docs/design.md §5.12).
+    pub work: WorkCount,
 }
 
 impl StepRecord {

@@ -15,6 +15,9 @@ pub struct InnerStats {
     /// Relative residual `|b - A x| / |b|` at return (0 for an exact solve; a Jacobi solve
     /// that stops at its iteration cap reports the residual before its last sweep).
     pub residual: f64,
+    /// 3-vector reads of the solve: products, sweeps and vector updates (docs/design.md
+    /// §5.12; [`GlobalSystem::apply_reads`] is one product's).
+    pub reads: u64,
 }
 
 /// What a backend's once-per-step preparation reports.
@@ -24,6 +27,8 @@ pub struct PrepareStats {
     pub factor_entries: usize,
     /// Whether the symbolic analysis of the previous step was reused.
     pub symbolic_reused: bool,
+    /// 3-vector reads of the preparation (docs/design.md §5.12; 0 for backends without one).
+    pub reads: u64,
 }
 
 /// The cause of a backend failure, kept as the error's source.
@@ -190,6 +195,12 @@ pub trait Accelerator: Send {
 
     /// The spectral-radius estimate used in this step (fixed, or estimated online).
     fn rho(&self) -> Option<f64>;
+
+    /// 3-vector reads of the last [`Accelerator::accelerate`] on `unknowns` unknowns
+    /// (docs/design.md §5.12); by default the three iterates, read once.
+    fn reads(&self, unknowns: usize) -> u64 {
+        3 * unknowns as u64
+    }
 }
 
 /// A solver: a backend plus an optional accelerator, with the spec it was built from.

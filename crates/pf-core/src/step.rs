@@ -17,7 +17,7 @@ use crate::constraint::{ConstraintSet, LocalProjection, Projections};
 use crate::density::{boundary_psi, densities};
 use crate::metrics::{StageTimer, StepRecord, StepStatus};
 use crate::neighbours::{NeighbourSearch, Neighbours};
-use crate::observe::Observed;
+use crate::observe::{Observed, StepView};
 use crate::parallel::{deterministic_sum, max_and_finite};
 use crate::particles::permute;
 use crate::setup::{SetupError, TooManyPairs};
@@ -26,6 +26,7 @@ use crate::solver::{
 };
 use crate::system::{Formulation, GlobalSystem, SystemBuffers};
 use crate::walls::{self, Walls};
+use crate::work_count::WorkCount;
 use crate::{Aabb, Boundary, CubicSpline, Fluid, Region, Vec3};
 
 /// Consecutive outer iterations of growing displacement that the divergence safeguard takes
@@ -314,6 +315,8 @@ struct OuterOutcome {
     /// The last iteration's stop-rule quantity (eq. 5.1a or 5.1b) over `d`.
     residual: f64,
     status: StepStatus,
+    /// The step's work so far (docs/design.md §5.12).
+    work: WorkCount,
 }
 
 impl Default for OuterOutcome {
@@ -327,6 +330,7 @@ impl Default for OuterOutcome {
             bounded: 0,
             residual: 0.0,
             status: StepStatus::MaxIterations,
+            work: WorkCount::default(),
         }
     }
 }
@@ -625,6 +629,11 @@ impl Stepper {
             )
         });
         let context = PrepareContext::new(&system, &fluid.x, &work.positions);
+        let mut start_work = WorkCount {
+            neighbour_pairs: (neighbours.fluid.indices.len() + neighbours.boundary.indices.len())
+                as u64,
+            ..WorkCount::default()
+        };
         let prepared = match prepare_backend(solver.backend_mut(), &context) {
             Ok(p) => p,
             Err(e) => {
@@ -649,7 +658,8 @@ impl Stepper {
             system: &system,
             work,
         };
-        let outcome = iteration.run(solver, timers, observe);
+        start_work.prepare_reads = prepared.0.reads;
+        let outcome = iteration.run(solver, timers, start_work, observe);
         work.system = system.into_buffers();
         (prepared, outcome)
     }
@@ -690,6 +700,7 @@ impl Stepper {
             wall_contacts: end.wall_contacts,
             bounded_corrections: outcome.bounded,
             speed_capped: end.speed_capped,
+            work: outcome.work,
         }
     }
 
@@ -913,11 +924,15 @@ impl OuterIteration<'_> {
         &mut self,
         solver: &mut Solver,
         timers: &mut StageTimers,
+        work: WorkCount,
         observe: &mut dyn FnMut(&Observed),
     ) -> Result<OuterOutcome, SolveError> {
         let spacing = self.scheme.spacing();
         let tolerance = self.scheme.stop.tau * spacing;
-        let mut out = OuterOutcome::default();
+        let mut out = OuterOutcome {
+            work,
+            ..OuterOutcome::default()
+        };
         let mut guard = GrowthGuard::default();
         while out.outer < self.scheme.stop.max_iterations {
             timers.local.time(|| self.local_step(out.outer));
@@ -928,6 +943,7 @@ impl OuterIteration<'_> {
             let advance = timers
                 .other
                 .time(|| self.accelerate(solver.accelerator_mut(), out.outer, tolerance));
+            out.work += self.iteration_work(&stats, solver.accelerator());
             out.restarts += usize::from(advance.restarted);
             out.bounded = advance.bounded;
             out.outer += 1;
@@ -936,6 +952,14 @@ impl OuterIteration<'_> {
                 iterate: &self.work.current,
                 restarted: advance.restarted,
                 rho: solver.accelerator().and_then(|a| a.rho()),
+                work: out.work,
+                step: StepView {
+                    scheme: self.scheme,
+                    start: self.start,
+                    target: &self.work.target,
+                    constraints: &self.constraints,
+                    system: self.system,
+                },
             });
             out.residual = advance.change / spacing;
             if out.stops(advance.change, advance.finite, tolerance)
@@ -945,6 +969,21 @@ impl OuterIteration<'_> {
             }
         }
         Ok(out)
+    }
+
+    /// The work of the outer iteration just done: its local step's, its right-hand side's
+    /// and solve's (`stats`), and its blend's (docs/design.md §5.12).
+    fn iteration_work(
+        &self,
+        stats: &InnerStats,
+        accelerator: Option<&dyn Accelerator>,
+    ) -> WorkCount {
+        let n = self.work.current.len();
+        WorkCount {
+            global_reads: self.system.rhs_reads() + stats.reads,
+            accelerator_reads: accelerator.map_or(0, |a| a.reads(n)),
+            ..self.work.projections.work()
+        }
     }
 
     /// The local step: projects every constraint of the iterate `x + D(k)`.
@@ -1012,7 +1051,7 @@ impl OuterIteration<'_> {
 /// Moves every `D_j` farther than `bound` from its inertial target `T_j = s_j - x_j` back
 /// onto that ball (docs/design.md eq. 2.17a); returns how many it moved. A NaN is left for
 /// the stop test.
-fn bound_corrections(target: &[Vec3], d: &mut [Vec3], bound: f64) -> usize {
+pub(crate) fn bound_corrections(target: &[Vec3], d: &mut [Vec3], bound: f64) -> usize {
     d.par_iter_mut()
         .zip(target.par_iter())
         .map(|(d, t)| {

@@ -173,6 +173,34 @@ impl<'a> GlobalSystem<'a> {
         &self.buffers.diagonal
     }
 
+    /// 3-vector reads of one [`GlobalSystem::apply`] (docs/design.md §5.12): `n` for
+    /// `selection`; for `centered` the constraint means (`n + p`, `p` the fluid pairs), their
+    /// gather (`n + p`) and the iterate (`n`).
+    pub fn apply_reads(&self) -> u64 {
+        let (n, p) = self.size();
+        match self.formulation {
+            Formulation::Selection => n,
+            Formulation::Centered => 3 * n + 2 * p,
+        }
+    }
+
+    /// 3-vector reads of one [`GlobalSystem::rhs`] (docs/design.md §5.12): the target, the
+    /// iterate, the own moves and the gathered neighbour moves (`3n + p`), and for
+    /// `centered` the means and their gather besides (`2n + 2p`).
+    pub fn rhs_reads(&self) -> u64 {
+        let (n, p) = self.size();
+        match self.formulation {
+            Formulation::Selection => 3 * n + p,
+            Formulation::Centered => 5 * n + 3 * p,
+        }
+    }
+
+    /// Unknowns and fluid pairs (directed), as counts of reads.
+    fn size(&self) -> (u64, u64) {
+        let pairs = self.neighbours.fluid.indices.len();
+        (self.dim() as u64, pairs as u64)
+    }
+
     /// `sum_{k in S_i} (x + extra_i)_k / m_i` for every constraint i into `out`, where `extra`
     /// is a constraint's displacements (none for a plain product).
     fn constraint_means(&self, x: &[Vec3], extra: Option<&Projections>, out: &mut Vec<Vec3>) {

@@ -247,6 +247,12 @@ impl Accelerator for Anderson {
         None
     }
 
+    /// The increment (2n), the history's update (6n), the new Gram row and right-hand side
+    /// (`count + 2` vectors) and the combination (`count`), docs/design.md §5.12.
+    fn reads(&self, unknowns: usize) -> u64 {
+        (10 + 2 * self.history.count as u64) * unknowns as u64
+    }
+
     fn accelerate(
         &mut self,
         _k: usize,

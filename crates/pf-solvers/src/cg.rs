@@ -138,9 +138,15 @@ impl GlobalSolver for ConjugateGradient {
             r_norm = column_norms(&self.r);
             iterations += 1;
         }
+        // The first residual (a product and b) and its preconditioning; per iteration a
+        // product, two dot products, two updates, the preconditioning, a dot product, the
+        // new direction and the norms (docs/design.md §5.12).
+        let n = x.len() as u64;
+        let product = system.apply_reads();
         Ok(InnerStats {
             iterations,
             residual: InnerStop::relative(&r_norm, &b_norm),
+            reads: product + 3 * n + iterations as u64 * (product + 13 * n),
         })
     }
 }

@@ -59,6 +59,9 @@ impl GlobalSolver for Jacobi {
     ) -> Result<InnerStats, SolveError> {
         let b_norm = column_norms(b);
         let mut iterations = 0;
+        // Each residual: a product and b; each sweep: r and x (docs/design.md §5.12).
+        let n = x.len() as u64;
+        let (residual_reads, sweep_reads) = (system.apply_reads() + n, 2 * n);
         loop {
             system.residual(b, x, &mut self.r);
             let r_norm = column_norms(&self.r);
@@ -67,6 +70,8 @@ impl GlobalSolver for Jacobi {
                 return Ok(InnerStats {
                     iterations,
                     residual: relative,
+                    reads: (iterations as u64 + 1) * residual_reads
+                        + iterations as u64 * sweep_reads,
                 });
             }
             x.par_iter_mut()
@@ -79,6 +84,7 @@ impl GlobalSolver for Jacobi {
                 return Ok(InnerStats {
                     iterations,
                     residual: relative,
+                    reads: iterations as u64 * (residual_reads + sweep_reads),
                 });
             }
         }

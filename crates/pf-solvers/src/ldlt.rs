@@ -172,9 +172,14 @@ impl GlobalSolver for Ldlt {
         if rhs.nrows() != matrix.dim {
             *rhs = Mat::zeros(matrix.dim, 3);
         }
+        // The assembly reads the matrix; a factorisation with `nnz(L)` entries over `n`
+        // columns reads at least `nnz(L)^2 / n` (docs/design.md §5.12).
+        let entries = factor.len() as u64;
+        let columns = (matrix.dim as u64).max(1);
         Ok(PrepareStats {
             factor_entries: factor.len(),
             symbolic_reused: reuse,
+            reads: matrix.values.len() as u64 + entries * entries / columns,
         })
     }
 
@@ -209,9 +214,11 @@ impl GlobalSolver for Ldlt {
         for (j, xj) in x.iter_mut().enumerate() {
             *xj = Vec3::new(rhs[(j, 0)], rhs[(j, 1)], rhs[(j, 2)]);
         }
+        // A forward and a backward substitution through the factor, and the copies.
         Ok(InnerStats {
             iterations: 1,
             residual: 0.0,
+            reads: 2 * factor.len() as u64 + 2 * x.len() as u64,
         })
     }
 }

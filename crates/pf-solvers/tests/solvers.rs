@@ -429,6 +429,7 @@ impl GlobalSolver for DampedJacobi {
         Ok(InnerStats {
             iterations: self.sweeps,
             residual: f64::NAN,
+            reads: self.sweeps as u64 * (system.apply_reads() + 3 * x.len() as u64),
         })
     }
 }
