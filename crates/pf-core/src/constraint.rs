@@ -45,7 +45,7 @@ pub struct LocalProjection {
 /// moves nothing and stores nothing: only the active constraints' neighbour moves are kept,
 /// row after row, in one buffer per chunk of `ROW_CHUNK` constraints, so memory and traffic
 /// follow the number of active constraints, not the number of neighbour pairs.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 pub struct Projections {
     /// Displacement of each constraint's own particle (zero for an inactive constraint).
     own: Vec<Vec3>,
@@ -58,6 +58,17 @@ pub struct Projections {
     moves: Vec<Vec<Vec3>>,
     /// The work of each chunk's projections (docs/design.md §5.12).
     work: Vec<WorkCount>,
+}
+
+/// Two projections are equal when they move every particle alike; the work that produced
+/// them (a step that skips the sums its proofs allow does less) is not compared.
+impl PartialEq for Projections {
+    fn eq(&self, other: &Self) -> bool {
+        self.own == other.own
+            && self.active == other.active
+            && self.start == other.start
+            && self.moves == other.moves
+    }
 }
 
 impl Projections {

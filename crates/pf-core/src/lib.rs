@@ -18,6 +18,7 @@ pub mod observe;
 mod parallel;
 pub mod particles;
 pub mod random;
+pub mod scheme;
 pub mod setup;
 pub mod solver;
 pub mod step;
@@ -35,11 +36,12 @@ pub use metrics::{StepRecord, StepStatus};
 pub use neighbours::{Csr, Neighbours};
 pub use parallel::{deterministic_sum, max_and_finite};
 pub use particles::{Aabb, Boundary, Fluid, Region};
+pub use scheme::{Scheme, StopMeasure, StopRule, TimeStepControl};
 pub use setup::SetupError;
 pub use solver::{
     Accelerator, GlobalSolver, InnerStats, PrepareContext, PrepareStats, SolveError, Solver,
 };
-pub use step::{Scheme, StartState, StepError, Stepper, StopMeasure, StopRule, TimeStepControl};
+pub use step::{StartState, StepError, Stepper};
 pub use system::{Formulation, GlobalSystem};
 pub use walls::Walls;
 pub use work_count::WorkCount;

@@ -16,6 +16,8 @@ pub enum StepStatus {
     NonFinite,
     /// The outer iteration blew up: its displacement kept growing even unaccelerated.
     Diverged,
+    /// The observer of [`crate::Stepper::step_observed`] ended the iterations.
+    Stopped,
 }
 
 /// Everything measured in one time step.

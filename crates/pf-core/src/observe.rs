@@ -1,4 +1,4 @@
-//! What a caller of [`crate::step::Stepper::step_observed`] sees of each outer iteration:
+//! What a caller of [`crate::Stepper::step_observed`] sees of each outer iteration:
 //! the iterate, what the accelerator did, the work so far, and a view of the step's fixed
 //! parts with which an iterate can be measured (its density error, the plain local/global
 //! map's residual) outside the hot loop's buffers, for per-iteration studies (`pfbench
@@ -11,12 +11,12 @@ use crate::constraint::{ConstraintSet, Projections};
 use crate::density::densities;
 use crate::metrics::percentile_in_place;
 use crate::parallel::{deterministic_sum, max_and_finite};
+use crate::scheme::{Scheme, bound_corrections};
 use crate::solver::{GlobalSolver, InnerStats, PrepareContext, SolveError};
-use crate::step::{Scheme, bound_corrections};
 use crate::system::GlobalSystem;
 use crate::{Vec3, WorkCount};
 
-/// One outer iteration as [`crate::step::Stepper::step_observed`] shows it.
+/// One outer iteration as [`crate::Stepper::step_observed`] shows it.
 pub struct Observed<'a> {
     /// The outer iteration `k` (1-based).
     pub iteration: usize,

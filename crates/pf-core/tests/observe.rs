@@ -3,6 +3,8 @@
 //! the step's end-of-step error, and the counted work grows with every iteration and does
 //! not depend on the thread count.
 
+use std::ops::ControlFlow;
+
 use pf_core::observe::IterateScratch;
 use pf_core::{
     DiagonalSolve, Fluid, Formulation, GlobalSolver, LocalProjection, Relaxation, Scheme, Solver,
@@ -89,6 +91,7 @@ fn observe(threads: usize) -> Seen {
                 seen.mean_errors
                     .push(o.step.density_error(o.iterate, &mut scratch).mean);
                 seen.work.push(o.work);
+                ControlFlow::Continue(())
             })
             .unwrap();
         seen.record = record;

@@ -1,11 +1,11 @@
 //! Building a scene into particles and the core's parameters: the fluid, the boundary
 //! particles (container walls and obstacle surfaces), the obstacles' solids, and a
-//! [`pf_core::step::Scheme`] ready for a [`pf_core::Stepper`].
+//! [`pf_core::Scheme`] ready for a [`pf_core::Stepper`].
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use pf_core::step::Scheme;
+use pf_core::Scheme;
 use pf_core::{
     Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, Stepper,
     StopMeasure, StopRule, TimeStepControl, Vec3, Walls,

@@ -39,6 +39,7 @@ pub use output::files::{
 };
 pub use output::gauges_csv::{GAUGES_CSV, GaugesCsv, read_gauges};
 pub use output::inputs::{INPUTS, copy_inputs};
+pub use output::state::{SavedState, read_state, read_state_scene, sha256_hex, write_state};
 pub use output::steps_csv::{StepsCsv, read_steps};
 pub use perf::{PerfFailure, PerfReport, PerfRow};
 pub use plan::{Case, GaugeSpec, Plan, PlanOrigin, SceneOverrides, SceneSource, Stop, Task};

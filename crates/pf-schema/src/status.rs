@@ -42,6 +42,8 @@ pub enum StepOutcome {
     NonFinite,
     /// The outer iteration blew up.
     Diverged,
+    /// The study watching the step ended its iterations (it had what it measures).
+    Stopped,
 }
 
 impl StepOutcome {
@@ -52,6 +54,7 @@ impl StepOutcome {
             StepOutcome::MaxIterations => "max_iterations",
             StepOutcome::NonFinite => "non_finite",
             StepOutcome::Diverged => "diverged",
+            StepOutcome::Stopped => "stopped",
         }
     }
 }
@@ -63,6 +66,7 @@ impl From<pf_core::StepStatus> for StepOutcome {
             pf_core::StepStatus::MaxIterations => StepOutcome::MaxIterations,
             pf_core::StepStatus::NonFinite => StepOutcome::NonFinite,
             pf_core::StepStatus::Diverged => StepOutcome::Diverged,
+            pf_core::StepStatus::Stopped => StepOutcome::Stopped,
         }
     }
 }

@@ -2,6 +2,7 @@
 //! its solver from the registry, its steps written to `steps.csv` as they come, then the
 //! task's last part; returns the case's summary (the caller writes it).
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -215,13 +216,13 @@ fn finish_task(
 
 /// Steps `stepper` once more under `stop`, calling `observe(iteration, since)` after each
 /// outer iteration, `since` being the wall time from the start of the step minus the time
-/// spent in earlier calls of `observe`.
-fn observed_step(
+/// spent in earlier calls of `observe`; `observe` breaks to end the iterations there.
+pub(crate) fn observed_step(
     stepper: &mut Stepper,
     solver: &mut Solver,
     stop: StopRule,
     pool: &rayon::ThreadPool,
-    mut observe: impl FnMut(&Observed, Duration) + Send,
+    mut observe: impl FnMut(&Observed, Duration) -> ControlFlow<()> + Send,
 ) -> Result<StepRecord> {
     stepper.set_stop(stop)?;
     let record = pool.install(|| {
@@ -229,8 +230,9 @@ fn observed_step(
         let mut paused = Duration::ZERO;
         stepper.step_observed(solver, &mut |o| {
             let now = Instant::now();
-            observe(o, now - start - paused);
+            let flow = observe(o, now - start - paused);
             paused += now.elapsed();
+            flow
         })
     })?;
     Ok(record)
@@ -259,6 +261,7 @@ fn probe(
         }
         previous.clear();
         previous.extend_from_slice(d);
+        ControlFlow::Continue(())
     })
     .context("the test step")?;
     let ratios = norms.windows(2).map(|w| w[1] / w[0]).collect();
@@ -276,6 +279,7 @@ fn fixed_point(
     let record = observed_step(stepper, solver, stop, env.pool, |o, _| {
         fixed.clear();
         fixed.extend_from_slice(o.iterate);
+        ControlFlow::Continue(())
     })
     .context("the fixed point's step")?;
     write_positions(&env.dir.join(FIXED_POINT), &fixed)?;
@@ -331,6 +335,7 @@ fn iterates(
         });
         previous.clear();
         previous.extend_from_slice(x);
+        ControlFlow::Continue(())
     });
     Ok(TaskOutput::Iterates {
         points,
