@@ -5,12 +5,12 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context as _, Result, anyhow, bail};
 use pf_report::write_chart;
 use pf_report::{ReportReader, write_reports};
 use pf_schema::DiffReport;
 
 use crate::conduct::{AnyExperiment, Conducted, Env, Mode};
+use crate::error::{Context as _, Result, bail};
 use crate::execute::work::{check_build, load_plan};
 use crate::list::Experiments;
 
@@ -53,8 +53,8 @@ fn report_of<'a>(
             .filter(|_| path.is_file())
             .map(|e| (e, path.to_path_buf())),
     };
-    found.ok_or_else(|| {
-        anyhow!(
+    found.with_context(|| {
+        format!(
             "{}: no report (a result directory, or its report file: {})",
             path.display(),
             experiments.report_files()

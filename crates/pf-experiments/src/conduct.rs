@@ -7,7 +7,6 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use anyhow::{Context as _, Result, anyhow, bail};
 use pf_report::{ReportContent, ReportError, write_report_page};
 use pf_schema::DiffReport;
 use pf_schema::Metadata;
@@ -17,6 +16,7 @@ use pf_schema::write_json;
 use pf_solvers::Registry;
 use serde_json::Value;
 
+use crate::error::{Context as _, ExperimentError, Result, bail};
 use crate::execute::runner::RunMode;
 use crate::experiment::Experiment;
 use crate::experiments::options::default_threads;
@@ -73,11 +73,11 @@ pub trait AnyExperiment: Send + Sync {
     /// The report's JSON file.
     fn report_file(&self) -> &'static str;
     /// Plans, runs or collects with `options` (the experiment's options as JSON).
-    fn conduct(&self, options: Value, mode: Mode, env: &Env) -> Result<Conducted>;
+    fn conduct(&self, options: Value, mode: Mode, env: &Env) -> Result<Conducted, ExperimentError>;
     /// The report in `dir` as its page shows it.
     fn content(&self, dir: &Path) -> Result<ReportContent, ReportError>;
     /// Two of its report files row by row; an error when it defines no such comparison.
-    fn diff(&self, old: &Path, new: &Path) -> Result<DiffReport>;
+    fn diff(&self, old: &Path, new: &Path) -> Result<DiffReport, ExperimentError>;
 }
 
 impl<E: Experiment> AnyExperiment for E {
@@ -90,8 +90,9 @@ impl<E: Experiment> AnyExperiment for E {
     }
 
     fn conduct(&self, options: Value, mode: Mode, env: &Env) -> Result<Conducted> {
-        let options = serde_json::from_value(options)
-            .map_err(|e| anyhow!("the options of {}: {e}", self.name()))?;
+        let options = serde_json::from_value(options).map_err(|e| {
+            ExperimentError::Invalid(format!("the options of {}: {e}", self.name()))
+        })?;
         conduct(self, options, mode, env)
     }
 
@@ -108,8 +109,9 @@ impl<E: Experiment> AnyExperiment for E {
 
     fn diff(&self, old: &Path, new: &Path) -> Result<DiffReport> {
         let (a, b): (E::Report, E::Report) = (read(old)?, read(new)?);
-        let mut report = Experiment::diff(self, &a, &b)
-            .ok_or_else(|| anyhow!("{}: {} reports define no diff", old.display(), self.name()))?;
+        let mut report = Experiment::diff(self, &a, &b).with_context(|| {
+            format!("{}: {} reports define no diff", old.display(), self.name())
+        })?;
         report.old = old.display().to_string();
         report.new = new.display().to_string();
         Ok(report)

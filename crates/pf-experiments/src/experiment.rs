@@ -7,7 +7,6 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use anyhow::Result;
 use pf_report::Chart;
 use pf_schema::DiffReport;
 use pf_schema::Metadata;
@@ -16,6 +15,7 @@ use pf_solvers::Registry;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
+use crate::error::ExperimentError;
 use crate::execute::runner::{Results, Runner};
 use crate::experiments::options::OutputOptions;
 
@@ -49,7 +49,8 @@ impl From<Plan> for Planned {
     }
 }
 
-/// One experiment: its options, its plan and collector, and the faces of its report.
+/// One experiment: its options, its plan and collector, and the faces of its report. Its
+/// methods fail with an [`ExperimentError`]; its own checks with [`ExperimentError::Invalid`].
 pub trait Experiment: Send + Sync + 'static {
     /// Its options as plain data (the CLI builds them from its flags); recorded in
     /// plan.json, so that `collect` rebuilds the report from the same options.
@@ -69,16 +70,20 @@ pub trait Experiment: Send + Sync + 'static {
     fn output<'a>(&self, options: &'a mut Self::Options) -> &'a mut OutputOptions;
     /// What the default result directory is named after (a scene's name); checks the
     /// options that need no plan.
-    fn subject(&self, options: &Self::Options, registry: &Registry) -> Result<String>;
+    fn subject(
+        &self,
+        options: &Self::Options,
+        registry: &Registry,
+    ) -> Result<String, ExperimentError>;
     /// The cases to run, or an error when the options are invalid.
-    fn plan(&self, options: &Self::Options, context: &Context) -> Result<Planned>;
+    fn plan(&self, options: &Self::Options, context: &Context) -> Result<Planned, ExperimentError>;
     /// The report from the results of the plan's cases (complete ones only after Ctrl-C).
     fn collect(
         &self,
         options: &Self::Options,
         context: &Context,
         results: &Results,
-    ) -> Result<Self::Report>;
+    ) -> Result<Self::Report, ExperimentError>;
     /// Plans, runs and collects; an experiment that plans from earlier results (a search)
     /// runs its rounds here instead.
     fn run(
@@ -86,7 +91,7 @@ pub trait Experiment: Send + Sync + 'static {
         options: &Self::Options,
         context: &Context,
         runner: &mut Runner,
-    ) -> Result<Self::Report> {
+    ) -> Result<Self::Report, ExperimentError> {
         let planned = self.plan(options, context)?;
         let results = runner.run(&planned.plan)?;
         if results.interrupted {
@@ -107,7 +112,7 @@ pub trait Experiment: Send + Sync + 'static {
         Vec::new()
     }
     /// Writes the report's CSV files into `dir`; returns how many.
-    fn write_csv(&self, _dir: &Path, _report: &Self::Report) -> Result<usize> {
+    fn write_csv(&self, _dir: &Path, _report: &Self::Report) -> Result<usize, ExperimentError> {
         Ok(0)
     }
     /// Two of its reports row by row, if it defines how they compare.

@@ -13,12 +13,14 @@
 
 pub mod commands;
 mod conduct;
+mod error;
 mod execute;
 mod experiment;
 mod experiments;
 mod list;
 
 pub use conduct::{AnyExperiment, Conducted, Env, Mode};
+pub use error::ExperimentError;
 pub use experiment::{Context, Experiment, Planned};
 pub use list::Experiments;
 

@@ -6,10 +6,10 @@
 
 use std::path::Path;
 
-use anyhow::{Result, anyhow};
 use pf_report::{ReportContent, ReportError, ReportReader};
 
 use crate::conduct::AnyExperiment;
+use crate::error::{Context as _, Result};
 use crate::experiment::Experiment;
 use crate::experiments::{compare, convergence, perf, stability, sweep_rho, tune_rho, validate};
 
@@ -45,7 +45,7 @@ impl Experiments {
             .iter()
             .find(|e| e.name() == name)
             .map(|e| e.as_ref())
-            .ok_or_else(|| anyhow!("no experiment '{name}'; there are: {}", self.names()))
+            .with_context(|| format!("no experiment '{name}'; there are: {}", self.names()))
     }
 
     /// The experiment whose report `dir` holds (the first in the list whose file is there).

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use anyhow::Result;
+use pf_experiments::ExperimentError;
 use pf_experiments::OutputOptions;
 use pf_experiments::Results;
 use pf_experiments::{Conducted, Context, Env, Experiment, Experiments, Mode, Planned, commands};
@@ -53,11 +53,17 @@ impl Experiment for Toy {
         &mut options.output
     }
 
-    fn subject(&self, _: &ToyOptions, _: &Registry) -> Result<String> {
+    fn subject(&self, o: &ToyOptions, _: &Registry) -> Result<String, ExperimentError> {
+        if o.solvers.is_empty() {
+            // An experiment's own check fails as an ExperimentError too.
+            return Err(ExperimentError::Invalid(
+                "toy: give at least one solver".into(),
+            ));
+        }
         Ok("builtin".into())
     }
 
-    fn plan(&self, o: &ToyOptions, context: &Context) -> Result<Planned> {
+    fn plan(&self, o: &ToyOptions, context: &Context) -> Result<Planned, ExperimentError> {
         let case = |spec: &String| {
             let (id, label) = (format!("toy-{spec}"), format!("toy {spec}"));
             Case::simulate(
@@ -72,7 +78,12 @@ impl Experiment for Toy {
         Ok(Plan::new("toy", o.solvers.iter().map(case).collect()).into())
     }
 
-    fn collect(&self, o: &ToyOptions, context: &Context, results: &Results) -> Result<ToyReport> {
+    fn collect(
+        &self,
+        o: &ToyOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<ToyReport, ExperimentError> {
         let row = |spec: &String| {
             let s = results.get(&format!("toy-{spec}")).unwrap();
             let f = &s.figures;
@@ -180,4 +191,9 @@ fn an_experiment_from_outside_plans_works_collects_reports_and_diffs() {
     // The built-in list does not know it.
     assert!(Experiments::builtin().find("toy").is_err());
     assert!(commands::report(&Experiments::builtin(), &dir).is_err());
+    // Its own check fails with its own message.
+    let mut none = options(&tmp.path().join("none"));
+    none["solvers"] = serde_json::json!([]);
+    let refused = toy.conduct(none, Mode::Run, &env).err().unwrap();
+    assert_eq!(refused.to_string(), "toy: give at least one solver");
 }

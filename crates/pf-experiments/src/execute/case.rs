@@ -6,7 +6,6 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result, bail};
 use pf_core::observe::Observed;
 use pf_core::{Solver, StepRecord, Stepper, StopRule, Vec3};
 use pf_scenes::World;
@@ -17,6 +16,7 @@ use super::progress::step_bar;
 use super::scene;
 use super::simulate::{Outcome, simulate};
 use super::solver::build_solver;
+use crate::error::{Context as _, Result, bail};
 use pf_schema::RunFigures;
 use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
@@ -339,7 +339,7 @@ fn iterates(
     });
     Ok(TaskOutput::Iterates {
         points,
-        message: result.err().map(|e| format!("{e:#}")),
+        message: result.err().map(|e| e.chain()),
     })
 }
 

@@ -4,11 +4,11 @@
 
 use std::path::Path;
 
-use anyhow::Result;
 use pf_core::gauge::Gauge;
 use pf_core::{CubicSpline, StepRecord, Stepper};
 
 use super::observer::Observer;
+use crate::error::Result;
 use pf_schema::GaugeSpec;
 use pf_schema::{GAUGES_CSV, GaugesCsv};
 

@@ -1,8 +1,9 @@
 //! What a case may watch besides its own outputs while it runs (`pfbench run` writes frames
 //! and a GIF, a case with gauges their heights).
 
-use anyhow::Result;
 use pf_core::{StepRecord, Stepper};
+
+use crate::error::Result;
 
 /// What a case may watch besides its own outputs (`pfbench run` writes frames and a GIF).
 pub(crate) trait Observer {

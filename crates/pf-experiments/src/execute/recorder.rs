@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
 use pf_core::{StepRecord, Stepper, Vec3};
 
+use crate::error::{ExperimentError, Result};
 use crate::execute::observer::Observer;
 use pf_report::{Frame, FrameFormat, frame_path};
 use pf_report::{Framing, Gif, Picture, View, framing_of};
@@ -55,8 +55,7 @@ impl<'a> Recorder<'a> {
         let o = self.options;
         if o.frames.is_some() {
             let dir = self.dir.join("frames");
-            std::fs::create_dir_all(&dir)
-                .with_context(|| format!("{}: cannot create", dir.display()))?;
+            std::fs::create_dir_all(&dir).map_err(ExperimentError::io(&dir, "cannot create"))?;
             o.format.write(
                 &dir.join(format!("boundary.{}", o.format.extension())),
                 &Frame::of_points(sim.boundary().positions()),

@@ -11,12 +11,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use anyhow::{Context, Result, bail};
 use pf_solvers::Registry;
 
 use super::case::{Env, execute, failed_summary};
 use super::interrupt::interrupted;
 use super::observer::NoObserver;
+use crate::error::{Context as _, ExperimentError, Result, bail};
 use pf_schema::CaseSummary;
 use pf_schema::RunStatus;
 use pf_schema::copy_inputs;
@@ -124,12 +124,12 @@ fn claim(dir: &Path, case: &Case) -> Result<Option<Claim>> {
         .truncate(false)
         .write(true)
         .open(&path)
-        .with_context(|| format!("{}: cannot open", path.display()))?;
+        .map_err(ExperimentError::io(&path, "cannot open"))?;
     match file.try_lock() {
         Ok(()) => Ok(Some(Claim { _file: file, path })),
         Err(std::fs::TryLockError::WouldBlock) => Ok(None),
         Err(std::fs::TryLockError::Error(e)) => {
-            Err(e).with_context(|| format!("{}: cannot lock", path.display()))
+            Err(e).map_err(ExperimentError::io(&path, "cannot lock"))
         }
     }
 }
@@ -285,7 +285,7 @@ impl Runner {
             all.cases.push(case.clone());
         }
         std::fs::create_dir_all(self.dir.join("cases"))
-            .with_context(|| format!("{}: cannot create", self.dir.display()))?;
+            .map_err(ExperimentError::io(&self.dir, "cannot create"))?;
         write_json(&self.dir.join("plan.json"), &all)?;
         self.planned = Some(all);
         Ok(())
@@ -356,10 +356,10 @@ impl Runner {
         let mut run = || -> Result<CaseSummary> {
             if partial.exists() {
                 std::fs::remove_dir_all(&partial)
-                    .with_context(|| format!("{}: cannot remove", partial.display()))?;
+                    .map_err(ExperimentError::io(&partial, "cannot remove"))?;
             }
             std::fs::create_dir_all(&partial)
-                .with_context(|| format!("{}: cannot create", partial.display()))?;
+                .map_err(ExperimentError::io(&partial, "cannot create"))?;
             let needs: Vec<PathBuf> = case.needs.iter().map(|n| case_dir(&self.dir, n)).collect();
             let pool = pool(&mut self.pools, case.threads)?;
             let env = Env {
@@ -373,7 +373,7 @@ impl Runner {
             };
             execute(case, &env, &mut NoObserver)
         };
-        run().unwrap_or_else(|e| failed_summary(case, format!("{e:#}"), case.threads))
+        run().unwrap_or_else(|e| failed_summary(case, e.chain(), case.threads))
     }
 
     fn partial_dir(&self, case: &Case) -> PathBuf {
@@ -384,15 +384,14 @@ impl Runner {
     pub(crate) fn finish(&self, case: &Case, summary: CaseSummary) -> Result<Option<CaseSummary>> {
         let partial = self.partial_dir(case);
         std::fs::create_dir_all(&partial)
-            .with_context(|| format!("{}: cannot create", partial.display()))?;
+            .map_err(ExperimentError::io(&partial, "cannot create"))?;
         write_json(&partial.join(SUMMARY), &summary)?;
         let done = case_dir(&self.dir, &case.id);
         if done.exists() {
-            std::fs::remove_dir_all(&done)
-                .with_context(|| format!("{}: cannot remove", done.display()))?;
+            std::fs::remove_dir_all(&done).map_err(ExperimentError::io(&done, "cannot remove"))?;
         }
         std::fs::rename(&partial, &done)
-            .with_context(|| format!("{}: cannot rename into place", done.display()))?;
+            .map_err(ExperimentError::io(&done, "cannot rename into place"))?;
         Ok(Some(summary))
     }
 }

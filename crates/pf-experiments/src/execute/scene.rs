@@ -1,9 +1,9 @@
 //! A case's scene from its source: a scene file, or the built-in small dam break (so that
 //! `pfbench run` and `pfbench compare` work without a scene file).
 
-use anyhow::Result;
 use pf_scenes::Scene;
 
+use crate::error::Result;
 use pf_schema::SceneSource;
 
 /// The scene used when none is given (about 5,000 fluid particles).

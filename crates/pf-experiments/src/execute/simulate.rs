@@ -2,11 +2,11 @@
 //! steps inside a thread pool, stopping at a solver failure, a diverged step or Ctrl-C, each
 //! record handed to the caller as it comes; between steps it waits while paused (pause.rs).
 
-use anyhow::Result;
 use pf_core::{Solver, StepRecord, StepStatus, Stepper};
 
 use super::interrupt::interrupted;
 use super::pause::wait_while_paused;
+use crate::error::Result;
 use pf_schema::RunStatus;
 
 /// Why a diverged step ended the run.

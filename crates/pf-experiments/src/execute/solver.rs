@@ -1,10 +1,10 @@
 //! A solver spec turned into a solver and the [`SolverInfo`] the reports keep: every
 //! parameter resolved from the registry (docs/design.md §3).
 
-use anyhow::{Context, Result};
 use pf_core::Solver;
 use pf_solvers::Registry;
 
+use crate::error::{Context as _, Result};
 use pf_schema::SolverInfo;
 
 /// Parses and builds `spec` from `registry`, keeping its resolved parameters for the

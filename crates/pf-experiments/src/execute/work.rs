@@ -7,11 +7,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use anyhow::{Context, Result, bail};
 use pf_solvers::Registry;
 
 use super::groups::{Group, groups};
 use super::runner::{Results, Runner, abbreviated, complete};
+use crate::error::{Context as _, ExperimentError, Result, bail};
 use pf_schema::INPUTS;
 use pf_schema::Metadata;
 use pf_schema::read;
@@ -87,12 +87,14 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 
 /// The group index of this SLURM array task.
 fn array_index(count: usize) -> Result<usize> {
-    let text = std::env::var("SLURM_ARRAY_TASK_ID")
-        .context("--array: SLURM_ARRAY_TASK_ID is not set (run it as a SLURM array task)")?;
+    let text = std::env::var("SLURM_ARRAY_TASK_ID").map_err(ExperimentError::NoArrayTask)?;
     let index: usize = text
         .trim()
         .parse()
-        .with_context(|| format!("--array: SLURM_ARRAY_TASK_ID '{text}' is not a group index"))?;
+        .map_err(|source| ExperimentError::ArrayIndex {
+            text: text.clone(),
+            source,
+        })?;
     if index >= count {
         bail!(
             "--array: SLURM_ARRAY_TASK_ID {index}, but the plan has {count} groups (0-{})",

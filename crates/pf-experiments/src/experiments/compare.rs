@@ -6,7 +6,6 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
 use pf_core::Vec3;
 use pf_scenes::Scene;
 use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
@@ -18,6 +17,7 @@ use super::diff::{Keyed, Sides, match_rows};
 use super::options::{BoundOptions, OutputOptions, Repeats, Taus, split_specs};
 use super::phases::phases;
 use super::stats::{machines, spread_of, steal_max};
+use crate::error::{ExperimentError, Result, bail};
 use crate::execute::case::FINAL_POSITIONS;
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
@@ -125,7 +125,7 @@ fn load_scenes(args: &CompareOptions) -> Result<Vec<ComparedScene>> {
             let repeat = args
                 .repeat
                 .for_scene(index, count)
-                .map_err(|e| anyhow::anyhow!("--repeat: {e}"))?;
+                .map_err(|e| ExperimentError::Invalid(format!("--repeat: {e}")))?;
             Ok(ComparedScene {
                 source,
                 scene,

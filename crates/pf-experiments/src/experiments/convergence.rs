@@ -7,13 +7,13 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
 use pf_scenes::Scene;
 use pf_scenes::format::RelaxationSpec;
 use pf_solvers::Registry;
 
 use super::defaults::reference_solver;
 use super::options::{OutputOptions, split_specs};
+use crate::error::{Result, bail};
 use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::execute::solver::check_specs;

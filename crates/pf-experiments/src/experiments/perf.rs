@@ -8,12 +8,12 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
 use super::diff::{Keyed, Sides, match_rows, timing};
 use super::options::OutputOptions;
 use super::stats::{machines, spread_of, steal_max};
+use crate::error::{Result, bail};
 use crate::execute::runner::Results;
 use crate::experiment::{Context, Experiment, Planned};
 use pf_report::{perf_markdown, perf_rows};

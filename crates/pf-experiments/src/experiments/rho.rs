@@ -1,8 +1,9 @@
 //! Rho as the paper chooses it, and as the sweeps vary it: rho added to a Chebyshev spec,
 //! the unaccelerated solver under it, the argmin of a sweep and a golden-section search.
 
-use anyhow::{Context, Result, bail};
 use pf_solvers::Registry;
+
+use crate::error::{Context as _, Result, bail};
 
 /// `spec` with `rho=value` added to its accelerator part; an error if it has none or sets
 /// rho already.
@@ -180,8 +181,9 @@ mod tests {
         );
         let unknown = with_param(&builtin, "chebyshev", "m", "3").unwrap_err();
         assert!(
-            format!("{unknown:#}").contains("has no parameter 'm'"),
-            "{unknown:#}"
+            unknown.chain().contains("has no parameter 'm'"),
+            "{}",
+            unknown.chain()
         );
         assert!(with_param(&builtin, "chebyshev:S=1", "S", "2").is_err());
         assert!(with_param(&builtin, "jacobi-1+anderson", "m", "0").is_err());

@@ -4,12 +4,12 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use anyhow::{Context as _, Result};
 use pf_schema::Metadata;
 use pf_schema::{create_result_dir, scratch_dir};
 use pf_solvers::Registry;
 
 use super::options::OutputOptions;
+use crate::error::{ExperimentError, Result};
 use crate::execute::runner::{RunMode, Runner};
 use crate::experiment::Context;
 
@@ -40,7 +40,7 @@ impl Setup {
         let cases = dir.join("cases");
         if output.force && cases.exists() {
             std::fs::remove_dir_all(&cases)
-                .with_context(|| format!("{}: cannot remove", cases.display()))?;
+                .map_err(ExperimentError::io(&cases, "cannot remove"))?;
         }
         let threads = output.thread_count();
         Ok(Self {

@@ -5,13 +5,13 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use anyhow::Result;
 use pf_core::{StepRecord, Stepper};
 use pf_scenes::format::{FormulationSpec, StopMeasureSpec};
 use pf_solvers::Registry;
 
 use super::defaults::default_solver;
 use super::options::{BoundOptions, OutputOptions};
+use crate::error::Result;
 use crate::execute::case::{Env, execute};
 use crate::execute::observer::Observer;
 use crate::execute::recorder::{RecordOptions, Recorder};

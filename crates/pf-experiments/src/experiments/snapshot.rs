@@ -2,9 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
 use pf_scenes::World;
 
+use crate::error::{Context as _, ExperimentError, Result, bail};
 use pf_report::{Frame, read_frame};
 use pf_report::{Picture, View, framing_of, render_png};
 
@@ -24,12 +24,10 @@ pub struct SnapshotOptions {
 /// The fluid frames of a run directory, by step.
 fn frames_of(dir: &Path) -> Result<Vec<(usize, PathBuf)>> {
     let frames = dir.join("frames");
-    let entries = std::fs::read_dir(&frames).with_context(|| {
-        format!(
-            "{}: no frames here (run with --frames EVERY to write them)",
-            frames.display()
-        )
-    })?;
+    let entries = std::fs::read_dir(&frames).map_err(ExperimentError::io(
+        &frames,
+        "no frames here (run with --frames EVERY to write them)",
+    ))?;
     let mut list: Vec<(usize, PathBuf)> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter_map(|p| {
@@ -137,8 +135,7 @@ pub fn snapshot(args: &SnapshotOptions) -> Result<PathBuf> {
     }
     let out = args.out.clone().unwrap_or(subject.default_out.clone());
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(ExperimentError::io(dir, "cannot create"))?;
     }
     let speed: Vec<f64> = fluid.velocities.iter().map(|v| v.norm()).collect();
     let framing = framing_of(

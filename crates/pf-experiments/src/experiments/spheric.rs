@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use crate::error::{Context as _, ExperimentError, Result, bail};
 
 /// One gauge: its name, its position along the tank (m, from the wall behind the box) and
 /// the record's column. The gauges lie on the tank's centre line, z = 0.5 m. The record's
@@ -33,11 +33,13 @@ pub(crate) struct Record {
 /// Reads the record: the `t_s` column and the gauges' columns, by name.
 pub(crate) fn read_record(path: &Path) -> Result<Record> {
     let shown = path.display();
-    let mut reader = csv::Reader::from_path(path)
-        .with_context(|| format!("{shown}: cannot read the experimental record"))?;
+    let mut reader = csv::Reader::from_path(path).map_err(ExperimentError::csv(
+        path,
+        "cannot read the experimental record",
+    ))?;
     let header = reader
         .headers()
-        .with_context(|| format!("{shown}: no header"))?;
+        .map_err(ExperimentError::csv(path, "no header"))?;
     let column = |name: &str| {
         header
             .iter()
@@ -51,15 +53,15 @@ pub(crate) fn read_record(path: &Path) -> Result<Record> {
         heights: vec![Vec::new(); GAUGES.len()],
     };
     for (k, row) in reader.records().enumerate() {
-        let row = row.with_context(|| format!("{shown}: row {}", k + 2))?;
+        let row = row.map_err(ExperimentError::csv(path, format!("row {}", k + 2)))?;
         let value = |c: usize| -> Result<f64> {
             let text = row.get(c).unwrap_or("");
-            text.parse().with_context(|| {
-                format!(
-                    "{shown}: row {}, column {}: `{text}` is not a number",
-                    k + 2,
-                    c + 1
-                )
+            text.parse().map_err(|source| ExperimentError::Number {
+                path: path.to_path_buf(),
+                row: k + 2,
+                column: c + 1,
+                text: text.to_string(),
+                source,
             })
         };
         let t = value(time)?;

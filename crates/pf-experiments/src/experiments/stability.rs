@@ -6,12 +6,12 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context as _, Result, bail};
 use pf_scenes::format::FormulationSpec;
 use pf_solvers::Registry;
 
 use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed, first_blow_up};
 use super::options::{BoundOptions, OutputOptions, parse_formulation, split_specs};
+use crate::error::{ExperimentError, Result, bail};
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
@@ -137,13 +137,16 @@ fn judge(
 
 fn parse_formulations(text: &str) -> Result<Vec<FormulationSpec>> {
     text.split(',')
-        .map(|f| parse_formulation(f.trim()).map_err(|e| anyhow::anyhow!("--formulations: {e}")))
+        .map(|f| {
+            parse_formulation(f.trim())
+                .map_err(|e| ExperimentError::Invalid(format!("--formulations: {e}")))
+        })
         .collect()
 }
 
 fn suite_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("{}: cannot read the suite directory", dir.display()))?
+        .map_err(ExperimentError::io(dir, "cannot read the suite directory"))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();

@@ -5,7 +5,6 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
 use pf_scenes::format::StopMeasureSpec;
@@ -14,6 +13,7 @@ use super::diff::{Keyed, Sides, match_rows, timing};
 use super::options::{Grid, OutputOptions, parse_grid};
 use super::rho::{argmin, with_param, with_rho_text};
 use super::stats::{machines, spread_of, steal_max};
+use crate::error::{ExperimentError, Result, bail};
 use crate::execute::runner::Results;
 use crate::execute::scene;
 use crate::experiment::{Context, Experiment, Planned};
@@ -122,7 +122,7 @@ fn specs(args: &SweepOptions, registry: &Registry) -> Result<(Specs, Option<Stri
     let name = args.param.as_str();
     let values = match (&args.values, name) {
         (Some(Grid(v)), _) => v.clone(),
-        (None, "rho") => parse_grid(DEFAULT_RHO).map_err(anyhow::Error::msg)?.0,
+        (None, "rho") => parse_grid(DEFAULT_RHO).map_err(ExperimentError::Invalid)?.0,
         (None, _) => bail!("--values: give the values of {name} (FROM:TO:STEP)"),
     };
     let specs: Vec<(f64, String)> = values

@@ -6,12 +6,12 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Result, bail};
 use pf_solvers::Registry;
 
 use super::options::OutputOptions;
 use super::rho::{Search, golden_section, unaccelerated, with_rho};
 use super::sweep_rho::{RhoRuns, point};
+use crate::error::{Result, bail};
 use crate::execute::runner::{Results, Runner};
 use crate::execute::scene;
 use crate::experiment::{Context, Experiment, Planned};

@@ -7,13 +7,13 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
 use pf_solvers::Registry;
 
 use super::compare::steps_for;
 use super::gauge_metrics::{ARRIVAL_RISE_M, arrival, interpolate, observed_order, rms_difference};
 use super::options::{OutputOptions, split_specs};
 use super::spheric::{GAUGE_Z, GAUGES, Record, read_record};
+use crate::error::Result;
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::scene;
 use crate::execute::solver::check_specs;
