@@ -8,9 +8,9 @@ use serde_json::Value;
 
 use crate::args::work::WorkArgs;
 use crate::args::{
-    compare::CompareArgs, convergence::ConvergenceArgs, diff::DiffArgs, perf::PerfArgs,
-    single_run::RunArgs, snapshot::SnapshotArgs, stability::StabilityArgs, sweep_rho::SweepArgs,
-    tune_rho::TuneArgs, validate::ValidateArgs,
+    bank::BankArgs, compare::CompareArgs, convergence::ConvergenceArgs, diff::DiffArgs,
+    perf::PerfArgs, precision::PrecisionArgs, single_run::RunArgs, snapshot::SnapshotArgs,
+    stability::StabilityArgs, sweep_rho::SweepArgs, tune_rho::TuneArgs, validate::ValidateArgs,
 };
 
 /// Projective Fluids solver benchmark.
@@ -41,6 +41,11 @@ pub(crate) enum Command {
     Perf(PerfArgs),
     /// SPHERIC test 2 against the experiment: water heights per solver and particle radius.
     Validate(ValidateArgs),
+    /// Save start-of-step states of scenes at chosen times (a bank for `precision`).
+    Bank(BankArgs),
+    /// Work-precision over a bank: every solver's accuracy against its cost after every
+    /// outer iteration, equal-accuracy tables and performance profiles.
+    Precision(PrecisionArgs),
     /// Redraw the plots of a result directory from its report's JSON.
     Plot {
         /// A directory written by an experiment (compare, sweep-rho, convergence, stability,
@@ -96,8 +101,9 @@ impl Command {
     /// The experiment this command runs and its options, or none for the other commands.
     pub(crate) fn experiment(&self) -> Option<(&'static str, Value)> {
         use pf_experiments::{
-            CompareOptions as C, ConvergenceOptions as Cv, PerfOptions as P,
-            StabilityOptions as St, SweepOptions as Sw, TuneOptions as T, ValidateOptions as V,
+            BankOptions as B, CompareOptions as C, ConvergenceOptions as Cv, PerfOptions as P,
+            PrecisionOptions as Pr, StabilityOptions as St, SweepOptions as Sw, TuneOptions as T,
+            ValidateOptions as V,
         };
         Some(match self {
             Command::Compare(a) => ("compare", json(C::from(a.clone()))),
@@ -107,6 +113,8 @@ impl Command {
             Command::Stability(a) => ("stability", json(St::from(a.clone()))),
             Command::Perf(a) => ("perf", json(P::from(a.clone()))),
             Command::Validate(a) => ("validate", json(V::from(a.clone()))),
+            Command::Bank(a) => ("bank", json(B::from(a.clone()))),
+            Command::Precision(a) => ("precision", json(Pr::from(a.clone()))),
             _ => return None,
         })
     }

@@ -73,6 +73,11 @@ impl IterateScratch {
 }
 
 impl<'a> StepView<'a> {
+    /// The particle spacing `d` (m), the unit of distances.
+    pub fn spacing(&self) -> f64 {
+        self.scheme.spacing()
+    }
+
     /// The step's global system.
     pub fn system(&self) -> &'a GlobalSystem<'a> {
         self.system

@@ -27,6 +27,7 @@ pub use execute::runner::{Results, Runner, case_dir};
 pub use execute::work::{
     Selection, check_build, group_table, load_plan, missing, parse_shard, work, working_directory,
 };
+pub use experiments::bank::{BANK_TIMES, BankOptions};
 pub use experiments::compare::CompareOptions;
 pub use experiments::convergence::ConvergenceOptions;
 pub use experiments::defaults::PAPER_SOLVERS;
@@ -37,6 +38,7 @@ pub use experiments::options::{
     parse_share, parse_stop_measure, parse_taus, parse_time_step,
 };
 pub use experiments::perf::PerfOptions;
+pub use experiments::precision::{DENSITY_TARGETS, DISTANCE_TARGETS, PrecisionOptions};
 pub use experiments::single_run::{RunOptions, run_single};
 pub use experiments::snapshot::{SnapshotOptions, snapshot};
 pub use experiments::stability::{STABILITY_SOLVERS, StabilityOptions};

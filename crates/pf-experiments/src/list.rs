@@ -11,7 +11,9 @@ use pf_report::{ReportContent, ReportError, ReportReader};
 
 use crate::conduct::AnyExperiment;
 use crate::experiment::Experiment;
-use crate::experiments::{compare, convergence, perf, stability, sweep_rho, tune_rho, validate};
+use crate::experiments::{
+    bank, compare, convergence, perf, precision, stability, sweep_rho, tune_rho, validate,
+};
 
 /// Every experiment a `pfbench` knows.
 #[derive(Default)]
@@ -30,6 +32,8 @@ impl Experiments {
             .with(stability::Stability)
             .with(perf::Perf)
             .with(validate::Validate)
+            .with(bank::Bank)
+            .with(precision::Precision)
     }
 
     /// The same list with `experiment` added (it replaces one of the same name).

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use pf_schema::ConvergenceReport;
 use pf_schema::PerfReport;
+use pf_schema::PrecisionReport;
 use pf_schema::RunStatus;
 use pf_schema::ValidationReport;
 use pf_schema::{CompareReport, RunResult, SceneResult};
@@ -385,4 +386,60 @@ pub fn validation_rows(report: &ValidationReport) -> Vec<ValidationRow<'_>> {
         }
     }
     rows
+}
+
+/// A row of `precision.csv`: one outer iteration of one measured step.
+#[derive(Serialize)]
+pub struct PrecisionRow<'a> {
+    problem: &'a str,
+    solver: &'a str,
+    repeat: usize,
+    iteration: usize,
+    wall_ms: f64,
+    cpu_ms: f64,
+    work_units: u64,
+    neighbour_pairs: u64,
+    density_sums: u64,
+    projection_updates: u64,
+    local_reads: u64,
+    global_reads: u64,
+    prepare_reads: u64,
+    accelerator_reads: u64,
+    density_mean: f64,
+    density_p99: f64,
+    density_max: f64,
+    residual_d: f64,
+    distance_rms_d: Option<f64>,
+    distance_max_d: Option<f64>,
+}
+
+/// The rows of `precision.csv`: every point of every curve.
+pub fn precision_rows(r: &PrecisionReport) -> Vec<PrecisionRow<'_>> {
+    r.curves
+        .iter()
+        .flat_map(|c| {
+            c.points.iter().map(move |p| PrecisionRow {
+                problem: &c.problem,
+                solver: &c.solver,
+                repeat: c.repeat,
+                iteration: p.iteration,
+                wall_ms: p.wall_ms,
+                cpu_ms: p.cpu_ms,
+                work_units: p.work.units,
+                neighbour_pairs: p.work.neighbour_pairs,
+                density_sums: p.work.density_sums,
+                projection_updates: p.work.projection_updates,
+                local_reads: p.work.local_reads,
+                global_reads: p.work.global_reads,
+                prepare_reads: p.work.prepare_reads,
+                accelerator_reads: p.work.accelerator_reads,
+                density_mean: p.density_mean,
+                density_p99: p.density_p99,
+                density_max: p.density_max,
+                residual_d: p.residual_d,
+                distance_rms_d: p.distance_rms_d,
+                distance_max_d: p.distance_max_d,
+            })
+        })
+        .collect()
 }

@@ -251,6 +251,16 @@ pub enum RelaxationSpec {
     NeighborCount,
 }
 
+impl RelaxationSpec {
+    /// The name as the scene format spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            RelaxationSpec::None => "none",
+            RelaxationSpec::NeighborCount => "neighbor_count",
+        }
+    }
+}
+
 fn projection_tolerance() -> f64 {
     defaults::PROJECTION_TOLERANCE
 }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use pf_core::Scheme;
 use pf_core::{
-    Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, Stepper,
+    Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, StartState, Stepper,
     StopMeasure, StopRule, TimeStepControl, Vec3, Walls,
 };
 
@@ -86,6 +86,36 @@ fn obstacle_parts(scene: &Scene, index: usize) -> Result<Vec<TriangleMesh>, Scen
         .collect()
 }
 
+/// The scene's obstacles as solids, in obstacle order.
+fn obstacle_solids(scene: &Scene) -> Result<Vec<Arc<Obstacle>>, SceneError> {
+    let r = scene.particle_radius;
+    (0..scene.obstacles.len())
+        .map(|index| {
+            let parts = obstacle_parts(scene, index)?
+                .into_iter()
+                .map(|m| Solid::new(m, 4.0 * r))
+                .collect();
+            Ok(Arc::new(Obstacle { parts }))
+        })
+        .collect()
+}
+
+/// The simulation of `scene` taken up at a saved start state (docs/design.md §5.13): the
+/// scene gives the scheme and the obstacles' solids, the state the particles, the grid and
+/// the time, so that the next step is the one the state was saved before, bit for bit.
+pub fn resume(scene: &Scene, state: StartState) -> Result<Stepper, SceneError> {
+    let obstacles = obstacle_solids(scene)?;
+    let regions: Vec<Arc<dyn Region>> = obstacles
+        .into_iter()
+        .map(|o| o as Arc<dyn Region>)
+        .collect();
+    let stepper = Stepper::resume(scheme_of(scene), state).map_err(|source| SceneError::Setup {
+        origin: scene.origin.clone(),
+        source,
+    })?;
+    Ok(stepper.with_obstacles(regions))
+}
+
 impl World {
     /// Generates the particles of a validated scene; only what the scene holds is built.
     pub fn build(scene: &Scene) -> Result<Self, SceneError> {
@@ -95,14 +125,9 @@ impl World {
             .as_ref()
             .map(|c| sample_box_walls(c, r))
             .unwrap_or_default();
-        let mut obstacles = Vec::with_capacity(scene.obstacles.len());
-        for index in 0..scene.obstacles.len() {
-            let parts: Vec<Solid> = obstacle_parts(scene, index)?
-                .into_iter()
-                .map(|m| Solid::new(m, 4.0 * r))
-                .collect();
-            boundary.extend(poisson_disk(&parts, r, 0x5eed + index as u64));
-            obstacles.push(Arc::new(Obstacle { parts }));
+        let obstacles = obstacle_solids(scene)?;
+        for (index, o) in obstacles.iter().enumerate() {
+            boundary.extend(poisson_disk(&o.parts, r, 0x5eed + index as u64));
         }
         let (x, v) = fluid_particles(scene, &obstacles)?;
         let fluid = Fluid::new(x, v).map_err(|source| SceneError::Setup {

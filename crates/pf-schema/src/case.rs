@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::figures::RunFigures;
 use super::metadata::{MachineState, Metadata};
 use super::plan::Case;
+use super::precision::{BankState, PrecisionPoint};
 use super::real;
 use super::status::{RunStatus, StepOutcome};
 
@@ -77,6 +78,32 @@ pub enum TaskOutput {
         /// After each outer iteration.
         points: Vec<IteratePoint>,
         /// Why the log ended early (a solver failure), if it did.
+        message: Option<String>,
+    },
+    /// The saved states, by time.
+    Bank {
+        /// Each state.
+        states: Vec<BankState>,
+    },
+    /// A fixed point's search and its certificate.
+    Certified {
+        /// Outer iterations of the search.
+        iterations: usize,
+        /// The residual of the iterate kept (d).
+        #[serde(with = "real")]
+        residual_d: f64,
+        /// Whether it is at most the bound.
+        certified: bool,
+        /// How the search's step ended.
+        status: StepOutcome,
+    },
+    /// A measured step.
+    Precision {
+        /// After each outer iteration.
+        points: Vec<PrecisionPoint>,
+        /// Whether a certified fixed point gave the distances.
+        certified: bool,
+        /// Why the step ended early (a solver failure), if it did.
         message: Option<String>,
     },
 }

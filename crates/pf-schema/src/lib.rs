@@ -10,6 +10,7 @@ mod metadata;
 mod output;
 mod perf;
 mod plan;
+mod precision;
 mod read;
 mod real;
 mod spread;
@@ -43,6 +44,11 @@ pub use output::state::{SavedState, read_state, read_state_scene, sha256_hex, wr
 pub use output::steps_csv::{StepsCsv, read_steps};
 pub use perf::{PerfFailure, PerfReport, PerfRow};
 pub use plan::{Case, GaugeSpec, Plan, PlanOrigin, SceneOverrides, SceneSource, Stop, Task};
+pub use precision::{
+    AccuracyMeasure, BankReport, BankScene, BankState, Certificate, CostMeasure, CountedWork,
+    EqualAccuracy, PrecisionCurve, PrecisionPoint, PrecisionReport, Problem, ProfileCurve,
+    Profiles, ReachedCost, SolverGroup, Target,
+};
 pub use read::{ReadError, from_text, read};
 pub use spread::Spread;
 pub use stability::{

@@ -20,6 +20,8 @@ pub enum SceneSource {
     Builtin,
     /// A scene file.
     File(PathBuf),
+    /// A saved start state (`*.state`): the scene it embeds, taken up at that state.
+    State(PathBuf),
 }
 
 /// The stop rule of a case's steps.
@@ -80,6 +82,41 @@ pub enum Task {
         lead_solver: String,
         /// Outer iterations logged.
         iterations: usize,
+    },
+    /// `steps` steps (or until the last of `times`), saving the start state of the first
+    /// step at or after each of `times` (s) into `states/` (docs/design.md §5.13).
+    Bank {
+        /// The simulated times (s), ascending.
+        #[serde(with = "real::vec")]
+        times: Vec<f64>,
+    },
+    /// `steps` steps, then one step iterated with the case's solver until the plain map's
+    /// residual with the backend `exact` is at most `bound_d` (at most `max_iterations`
+    /// outer iterations); the iterate of least residual goes to `fixed_point.bin`.
+    Certify {
+        /// The exact backend's spec (no accelerator).
+        exact: String,
+        /// The residual that certifies a fixed point (d).
+        #[serde(with = "real")]
+        bound_d: f64,
+        /// `K_max` of the search.
+        max_iterations: usize,
+    },
+    /// `steps` steps, then one step of at most `max_iterations` outer iterations, each
+    /// measured (accuracy and cost, docs/design.md §5.13), against the fixed point of the
+    /// case named in `needs` where it is certified; the step ends early once the iterate
+    /// reaches `density_target` and, with a fixed point, `distance_target_d`.
+    Precision {
+        /// The exact backend whose plain map gives the residual.
+        exact: String,
+        /// `K_max` of the step.
+        max_iterations: usize,
+        /// The finest mean density error of the targets.
+        #[serde(with = "real")]
+        density_target: f64,
+        /// The finest RMS distance to the fixed point of the targets (d).
+        #[serde(with = "real")]
+        distance_target_d: f64,
     },
 }
 

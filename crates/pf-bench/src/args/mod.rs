@@ -1,11 +1,13 @@
 //! The flags of every command (clap derives live here only), each turned into the plain
 //! options the library takes (`From`).
 
+pub(crate) mod bank;
 pub(crate) mod compare;
 pub(crate) mod convergence;
 pub(crate) mod diff;
 pub(crate) mod output;
 pub(crate) mod perf;
+pub(crate) mod precision;
 pub(crate) mod single_run;
 pub(crate) mod snapshot;
 pub(crate) mod stability;
@@ -19,10 +21,12 @@ mod prelude {
     pub(super) use std::path::PathBuf;
 
     pub(super) use super::output::{BoundArgs, DirArgs, OutputArgs};
+    pub(super) use pf_experiments::BankOptions;
     pub(super) use pf_experiments::CompareOptions;
     pub(super) use pf_experiments::ConvergenceOptions;
     pub(super) use pf_experiments::PAPER_SOLVERS;
     pub(super) use pf_experiments::PerfOptions;
+    pub(super) use pf_experiments::PrecisionOptions;
     pub(super) use pf_experiments::RunOptions;
     pub(super) use pf_experiments::SnapshotOptions;
     pub(super) use pf_experiments::SweepOptions;

@@ -4,16 +4,19 @@
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use pf_core::observe::Observed;
-use pf_core::{Solver, StepRecord, Stepper, StopRule, Vec3};
+use pf_core::{Solver, Stepper, StopRule, Vec3};
 use pf_scenes::World;
 
+use super::bank_log::BankLog;
 use super::gauge_log::GaugeLog;
+use super::measured::{Measure, Meter, certified_fixed_point, certify, precision};
+use super::observed_step::observed_step;
 use super::observer::Observer;
 use super::progress::step_bar;
+use super::runner::SUMMARY;
 use super::scene;
 use super::simulate::{Outcome, simulate};
 use super::solver::build_solver;
@@ -22,10 +25,10 @@ use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
 use pf_schema::StepRow;
 use pf_schema::StepsCsv;
-use pf_schema::{Case, Stop, Task};
+use pf_schema::{Case, SceneSource, Stop, Task};
 use pf_schema::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
 use pf_schema::{MachineState, Metadata, peak_rss_mib};
-use pf_schema::{read_positions, write_positions};
+use pf_schema::{read_positions, read_state, write_positions};
 
 /// The file of a `Simulate` case's final positions, by particle id.
 pub(crate) const FINAL_POSITIONS: &str = "final_positions.bin";
@@ -81,8 +84,17 @@ fn start(case: &Case, env: &Env) -> Result<Start> {
     case.overrides.apply(&mut scene);
     pf_scenes::validate::validate(&scene).map_err(|e| e.in_scene(&scene.origin))?;
     let built = Instant::now();
-    let world = World::build(&scene)?;
-    let mut stepper = env.pool.install(|| world.into_stepper())?;
+    let mut stepper = match &case.scene {
+        SceneSource::State(path) => {
+            let (saved, _) = read_state(path)?;
+            env.pool
+                .install(|| pf_scenes::world::resume(&scene, saved.state))?
+        }
+        _ => {
+            let world = World::build(&scene)?;
+            env.pool.install(|| world.into_stepper())?
+        }
+    };
     let stop = stop_rule(case.stop, stepper.scheme().stop);
     stepper.set_stop(stop)?;
     Ok(Start {
@@ -106,18 +118,26 @@ pub(crate) fn execute(case: &Case, env: &Env, observer: &mut dyn Observer) -> Re
     };
     let mut start = start(case, env)?;
     let mut log;
+    let mut bank = None;
     let observer: &mut dyn Observer = match &case.task {
         Task::Simulate { gauges, .. } if !gauges.is_empty() => {
             log = GaugeLog::create(env.dir, gauges, observer)?;
             &mut log
+        }
+        Task::Bank { times } => {
+            let scene = serde_json::to_string_pretty(&start.scene_json)?;
+            bank.insert(BankLog::create(env.dir, times, scene, observer)?)
         }
         _ => observer,
     };
     observer.built(&start.stepper, start.build_s)?;
     let stepping = lead.as_mut().unwrap_or(&mut solver);
     let (rows, outcome) = run_steps(case, env, &mut start.stepper, stepping, observer)?;
-    let output = match outcome.status {
-        RunStatus::Completed => finish_task(case, env, &mut start.stepper, &mut solver)?,
+    let output = match (&case.task, outcome.status) {
+        (Task::Bank { .. }, _) => TaskOutput::Bank {
+            states: bank.map(|b| b.states).unwrap_or_default(),
+        },
+        (_, RunStatus::Completed) => finish_task(case, env, &mut start.stepper, &mut solver)?,
         _ => TaskOutput::Simulate,
     };
     let summary = summary(case, env, &start, info, &rows, outcome, output);
@@ -201,6 +221,32 @@ fn finish_task(
             };
             fixed_point(stepper, solver, stop, env)
         }
+        Task::Bank { .. } => Ok(TaskOutput::Simulate),
+        Task::Certify {
+            exact,
+            bound_d,
+            max_iterations,
+        } => {
+            let mut meter = Meter::new(env.registry, exact)?;
+            let limits = (*bound_d, *max_iterations);
+            let file = env.dir.join(FIXED_POINT);
+            certify(stepper, solver, &mut meter, limits, &file, env.pool)
+        }
+        Task::Precision {
+            exact,
+            max_iterations,
+            density_target,
+            distance_target_d,
+        } => {
+            let measure = Measure {
+                meter: &mut Meter::new(env.registry, exact)?,
+                fixed: needed_fixed_point(env, stepper.fluid().len())?,
+                max_iterations: *max_iterations,
+                density_target: *density_target,
+                distance_target_d: *distance_target_d,
+            };
+            precision(stepper, solver, measure, env.pool)
+        }
         Task::Iterates { iterations, .. } => {
             let Some(dir) = env.needs.first() else {
                 bail!(
@@ -214,28 +260,20 @@ fn finish_task(
     }
 }
 
-/// Steps `stepper` once more under `stop`, calling `observe(iteration, since)` after each
-/// outer iteration, `since` being the wall time from the start of the step minus the time
-/// spent in earlier calls of `observe`; `observe` breaks to end the iterations there.
-pub(crate) fn observed_step(
-    stepper: &mut Stepper,
-    solver: &mut Solver,
-    stop: StopRule,
-    pool: &rayon::ThreadPool,
-    mut observe: impl FnMut(&Observed, Duration) -> ControlFlow<()> + Send,
-) -> Result<StepRecord> {
-    stepper.set_stop(stop)?;
-    let record = pool.install(|| {
-        let start = Instant::now();
-        let mut paused = Duration::ZERO;
-        stepper.step_observed(solver, &mut |o| {
-            let now = Instant::now();
-            let flow = observe(o, now - start - paused);
-            paused += now.elapsed();
-            flow
-        })
-    })?;
-    Ok(record)
+/// The certified fixed point of the case this one needs, if it has one and it is certified.
+fn needed_fixed_point(env: &Env, particles: usize) -> Result<Option<Vec<Vec3>>> {
+    let Some(dir) = env.needs.first() else {
+        return Ok(None);
+    };
+    let summary: CaseSummary = pf_schema::read(&dir.join(SUMMARY))?;
+    let certified = matches!(
+        summary.output,
+        TaskOutput::Certified {
+            certified: true,
+            ..
+        }
+    );
+    certified_fixed_point(&dir.join(FIXED_POINT), certified, particles)
 }
 
 /// The increment ratios `||e_k|| / ||e_k-1||`, `e_k = X(k) - X(k-1)` (Euclidean norm over
@@ -327,7 +365,7 @@ fn iterates(
         };
         points.push(IteratePoint {
             iteration: k,
-            elapsed_ms: t.as_secs_f64() * 1e3,
+            elapsed_ms: t.wall.as_secs_f64() * 1e3,
             error_d: largest(fixed),
             increment_d: (k > 1).then(|| largest(&previous)),
             restarted: o.restarted,

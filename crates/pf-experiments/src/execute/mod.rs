@@ -1,10 +1,14 @@
 //! Running cases (docs/design.md §7): the step loop, one case alone from its description,
 //! and the runner that takes a plan's cases in order with progress, Ctrl-C and failures.
 
+pub(crate) mod bank_log;
 pub(crate) mod case;
+pub(crate) mod cpu_time;
 pub(crate) mod gauge_log;
 pub(crate) mod groups;
 pub(crate) mod interrupt;
+pub(crate) mod measured;
+pub(crate) mod observed_step;
 pub(crate) mod observer;
 pub(crate) mod pause;
 pub(crate) mod progress;

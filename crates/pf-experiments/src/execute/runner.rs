@@ -185,7 +185,7 @@ impl Runner {
     }
 
     /// Writes `plan` to `plan.json` with `origin`, and copies its inputs (its cases' scene
-    /// files, their OBJ meshes and `inputs`) into `DIR/inputs/`; runs nothing (`pfbench plan`).
+    /// and state files, the scene files' OBJ meshes and `inputs`) into `DIR/inputs/`; runs nothing (`pfbench plan`).
     pub fn write_plan(
         &mut self,
         plan: &Plan,
@@ -194,10 +194,14 @@ impl Runner {
     ) -> Result<()> {
         let mut files = inputs.to_vec();
         for case in &plan.cases {
-            if let SceneSource::File(path) = &case.scene {
-                let scene = pf_scenes::load(path)?;
-                files.push(path.clone());
-                files.extend(pf_scenes::world::mesh_files(&scene));
+            match &case.scene {
+                SceneSource::File(path) => {
+                    let scene = pf_scenes::load(path)?;
+                    files.push(path.clone());
+                    files.extend(pf_scenes::world::mesh_files(&scene));
+                }
+                SceneSource::State(path) => files.push(path.clone()),
+                SceneSource::Builtin => {}
             }
         }
         let inputs = copy_inputs(&self.dir, &files)?;

@@ -1,5 +1,6 @@
-//! A case's scene from its source: a scene file, or the built-in small dam break (so that
-//! `pfbench run` and `pfbench compare` work without a scene file).
+//! A case's scene from its source: a scene file, the built-in small dam break (so that
+//! `pfbench run` and `pfbench compare` work without a scene file), or the scene a saved
+//! start state embeds.
 
 use anyhow::Result;
 use pf_scenes::Scene;
@@ -23,5 +24,10 @@ pub(crate) fn load(source: &SceneSource) -> Result<(Scene, Option<String>)> {
     match source {
         SceneSource::Builtin => Ok((default_scene()?, None)),
         SceneSource::File(p) => Ok((pf_scenes::load(p)?, Some(p.display().to_string()))),
+        SceneSource::State(p) => {
+            let origin = p.display().to_string();
+            let text = pf_schema::read_state_scene(p)?;
+            Ok((pf_scenes::parse(&text, &origin)?, Some(origin)))
+        }
     }
 }

@@ -2,6 +2,7 @@
 //! it with the runner and collects the case results into its report, which `render`
 //! publishes; `diff` reads two reports back and matches them.
 
+pub(crate) mod bank;
 pub(crate) mod blow_up;
 pub(crate) mod compare;
 pub(crate) mod convergence;
@@ -11,6 +12,7 @@ pub(crate) mod gauge_metrics;
 pub(crate) mod options;
 pub(crate) mod perf;
 pub(crate) mod phases;
+pub(crate) mod precision;
 pub(crate) mod rho;
 pub(crate) mod setup;
 pub(crate) mod single_run;
@@ -21,3 +23,4 @@ pub(crate) mod stats;
 pub(crate) mod sweep_rho;
 pub(crate) mod tune_rho;
 pub(crate) mod validate;
+pub(crate) mod work_precision;

@@ -1,0 +1,362 @@
+//! `pfbench precision` as a plan and a collector (docs/design.md §5.13): one step from
+//! every state of a bank, under each formulation and relaxation (a problem), with every
+//! solver, every outer iteration measured for accuracy and cost; first, per problem, a
+//! search for the step's fixed point, certified by the plain map's own residual. The
+//! collector ranks the solvers at equal accuracy and draws performance and data profiles.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, Result, bail};
+use serde::{Deserialize, Serialize};
+
+use super::defaults::reference_solver;
+use super::options::{OutputOptions, split_specs};
+use super::work_precision::{contraction, equal_accuracy, profiles, solver_groups};
+use crate::execute::runner::Results;
+use crate::execute::solver::check_specs;
+use crate::experiment::{Context, Experiment, Planned};
+use pf_report::{Chart, precision_charts, precision_markdown, precision_rows};
+use pf_scenes::format::{FormulationSpec, RelaxationSpec};
+use pf_schema::{AccuracyMeasure, BankReport, Certificate, CostMeasure, Metadata, Target};
+use pf_schema::{Case, Plan, SceneOverrides, SceneSource, Task, TaskOutput, path_safe};
+use pf_schema::{PrecisionCurve, PrecisionReport, Problem, SCHEMA_VERSION, write_csv};
+use pf_solvers::Registry;
+
+/// The mean density errors of the targets (fractions of rho0).
+pub const DENSITY_TARGETS: &[f64] = &[1e-3, 1e-4, 1e-5, 1e-6];
+/// The RMS distances to the fixed point of the targets (d).
+pub const DISTANCE_TARGETS: &[f64] = &[3e-2, 1e-2, 3e-3, 1e-3];
+
+/// Options of `pfbench precision`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PrecisionOptions {
+    /// The bank: its directory or its `bank.json`.
+    pub bank: PathBuf,
+    /// Only the bank's states at these requested times (s); none: every state.
+    pub times: Option<Vec<f64>>,
+    /// Solver specs, comma-separated.
+    pub solvers: String,
+    /// The global systems' formulations.
+    pub formulations: Vec<FormulationSpec>,
+    /// The local projection's relaxations.
+    pub relaxations: Vec<RelaxationSpec>,
+    /// Trials of every measured step, interleaved.
+    pub repeat: usize,
+    /// `K_max` of every measured step.
+    pub max_iterations: usize,
+    /// The solver that searches for each fixed point; default: the exact solve with
+    /// Anderson acceleration.
+    pub certify_solver: Option<String>,
+    /// The residual that certifies a fixed point (d).
+    pub certify_bound: f64,
+    /// `K_max` of the search.
+    pub certify_iterations: usize,
+    /// The cost the tables rank by.
+    pub headline: CostMeasure,
+    /// Threads, output directory, --force, --resume, --quiet.
+    pub output: OutputOptions,
+}
+
+/// A problem as planned: its description and the state file it starts from.
+struct PlannedProblem {
+    problem: Problem,
+    source: SceneSource,
+    overrides: SceneOverrides,
+    exact: String,
+    finder: String,
+}
+
+/// The bank's manifest and the directory its files are named from.
+fn read_bank(path: &Path) -> Result<(BankReport, PathBuf)> {
+    let (file, dir) = match path.is_dir() {
+        true => (path.join("bank.json"), path.to_path_buf()),
+        false => (
+            path.to_path_buf(),
+            path.parent().unwrap_or(Path::new("")).to_path_buf(),
+        ),
+    };
+    let bank: BankReport = pf_schema::read(&file).context("--bank")?;
+    Ok((bank, dir))
+}
+
+fn problem_id(scene: &str, time: f64, f: FormulationSpec, r: RelaxationSpec) -> String {
+    format!("{scene}@{time:.3}/{}/{}", f.name(), r.name())
+}
+
+fn certify_id(problem: &Problem) -> String {
+    path_safe(&format!("certify-{}", problem.id))
+}
+
+fn curve_id(problem: &Problem, solver: &str, repeat: usize) -> String {
+    path_safe(&format!("wp-{}-{solver}-r{repeat}", problem.id))
+}
+
+/// Every problem of the options, from the bank.
+fn problems(args: &PrecisionOptions) -> Result<Vec<PlannedProblem>> {
+    let (bank, dir) = read_bank(&args.bank)?;
+    let mut out = Vec::new();
+    for scene in &bank.scenes {
+        let wanted = |t: f64| {
+            args.times
+                .as_ref()
+                .is_none_or(|ts| ts.iter().any(|w| (w - t).abs() < 1e-9))
+        };
+        for state in scene.states.iter().filter(|s| wanted(s.requested_s)) {
+            for &f in &args.formulations {
+                for &r in &args.relaxations {
+                    let exact = reference_solver(f).to_string();
+                    out.push(PlannedProblem {
+                        problem: Problem {
+                            id: problem_id(&scene.scene_name, state.requested_s, f, r),
+                            scene_name: scene.scene_name.clone(),
+                            time_s: state.time_s,
+                            state_file: dir.join(&state.file).display().to_string(),
+                            fluid_particles: state.fluid_particles,
+                            formulation: f.name().into(),
+                            relaxation: r.name().into(),
+                            fixed_point: None,
+                            contraction: None,
+                        },
+                        source: SceneSource::State(dir.join(&state.file)),
+                        overrides: SceneOverrides {
+                            formulation: Some(f),
+                            relaxation: Some(r),
+                            ..SceneOverrides::default()
+                        },
+                        finder: args
+                            .certify_solver
+                            .clone()
+                            .unwrap_or_else(|| format!("{exact}+anderson:m=8")),
+                        exact,
+                    });
+                }
+            }
+        }
+    }
+    if out.is_empty() {
+        bail!("--bank {}: no state to measure", args.bank.display());
+    }
+    Ok(out)
+}
+
+/// The targets of the report, density first.
+fn targets() -> Vec<Target> {
+    let of = |measure, values: &[f64]| {
+        values
+            .iter()
+            .map(move |&value| Target { measure, value })
+            .collect::<Vec<_>>()
+    };
+    let mut all = of(AccuracyMeasure::Density, DENSITY_TARGETS);
+    all.extend(of(AccuracyMeasure::Distance, DISTANCE_TARGETS));
+    all
+}
+
+fn checked(args: &PrecisionOptions, registry: &Registry) -> Result<Vec<String>> {
+    let solvers = split_specs(&args.solvers);
+    if solvers.is_empty() {
+        bail!("--solvers: no solver given");
+    }
+    check_specs(registry, "--solvers", &solvers)?;
+    if let Some(s) = &args.certify_solver {
+        check_specs(registry, "--certify-solver", [s])?;
+    }
+    if args.formulations.is_empty() || args.relaxations.is_empty() {
+        bail!("--formulations and --relaxations: give at least one each");
+    }
+    if !(args.certify_bound.is_finite() && args.certify_bound > 0.0) {
+        bail!("--certify-bound: must be a positive number");
+    }
+    Ok(solvers)
+}
+
+fn plan(
+    args: &PrecisionOptions,
+    planned: &[PlannedProblem],
+    solvers: &[String],
+    threads: usize,
+) -> Plan {
+    let case = |p: &PlannedProblem, id: String, label: String, spec: &str, task: Task| {
+        Case::simulate(id, label, p.source.clone(), spec, 0, threads)
+            .with_overrides(p.overrides)
+            .with_task(task)
+    };
+    let mut cases: Vec<Case> = planned
+        .iter()
+        .map(|p| {
+            let task = Task::Certify {
+                exact: p.exact.clone(),
+                bound_d: args.certify_bound,
+                max_iterations: args.certify_iterations,
+            };
+            let label = format!("fixed point of {}", p.problem.id);
+            case(p, certify_id(&p.problem), label, &p.finder, task)
+        })
+        .collect();
+    for repeat in 0..args.repeat {
+        for p in planned {
+            for spec in solvers {
+                let task = Task::Precision {
+                    exact: p.exact.clone(),
+                    max_iterations: args.max_iterations,
+                    density_target: DENSITY_TARGETS[DENSITY_TARGETS.len() - 1],
+                    distance_target_d: DISTANCE_TARGETS[DISTANCE_TARGETS.len() - 1],
+                };
+                let label = format!("{spec} on {} trial {}", p.problem.id, repeat + 1);
+                let id = curve_id(&p.problem, spec, repeat);
+                cases.push(
+                    case(p, id, label, spec, task)
+                        .with_repeat(repeat)
+                        .with_needs(vec![certify_id(&p.problem)]),
+                );
+            }
+        }
+    }
+    Plan::new("precision", cases)
+}
+
+/// The problem with its certificate and contraction, from the results.
+fn collected_problem(p: &PlannedProblem, results: &Results, args: &PrecisionOptions) -> Problem {
+    let fixed_point = results
+        .get(&certify_id(&p.problem))
+        .and_then(|s| match &s.output {
+            TaskOutput::Certified {
+                iterations,
+                residual_d,
+                certified,
+                status,
+            } => Some(Certificate {
+                solver: p.finder.clone(),
+                exact: p.exact.clone(),
+                bound_d: args.certify_bound,
+                iterations: *iterations,
+                residual_d: *residual_d,
+                certified: *certified,
+                status: *status,
+            }),
+            _ => None,
+        });
+    let plain = curve(results, &p.problem, &p.exact, 0);
+    Problem {
+        fixed_point,
+        contraction: plain.as_ref().and_then(contraction),
+        ..p.problem.clone()
+    }
+}
+
+/// The curve of `solver` on `problem` in `repeat`, if its case ran (a case that failed
+/// gives a curve without points and with its reason).
+fn curve(
+    results: &Results,
+    problem: &Problem,
+    solver: &str,
+    repeat: usize,
+) -> Option<PrecisionCurve> {
+    let summary = results.get(&curve_id(problem, solver, repeat))?;
+    let (points, message) = match &summary.output {
+        TaskOutput::Precision {
+            points, message, ..
+        } => (points.clone(), message.clone()),
+        _ => (Vec::new(), summary.message.clone()),
+    };
+    Some(PrecisionCurve {
+        problem: problem.id.clone(),
+        solver: solver.to_string(),
+        repeat,
+        points,
+        message,
+    })
+}
+
+/// `pfbench precision`: work-precision over a bank of states.
+pub(crate) struct Precision;
+
+impl Experiment for Precision {
+    type Options = PrecisionOptions;
+    type Report = PrecisionReport;
+
+    fn name(&self) -> &'static str {
+        "precision"
+    }
+
+    fn report_file(&self) -> &'static str {
+        "precision.json"
+    }
+
+    fn markdown_file(&self) -> Option<&'static str> {
+        Some("precision.md")
+    }
+
+    fn output<'a>(&self, options: &'a mut PrecisionOptions) -> &'a mut OutputOptions {
+        &mut options.output
+    }
+
+    fn subject(&self, args: &PrecisionOptions, registry: &Registry) -> Result<String> {
+        checked(args, registry)?;
+        Ok(problems(args)?[0].problem.scene_name.clone())
+    }
+
+    fn plan(&self, args: &PrecisionOptions, context: &Context) -> Result<Planned> {
+        let solvers = checked(args, &context.registry)?;
+        Ok(plan(args, &problems(args)?, &solvers, context.threads).into())
+    }
+
+    fn collect(
+        &self,
+        args: &PrecisionOptions,
+        context: &Context,
+        results: &Results,
+    ) -> Result<PrecisionReport> {
+        let solvers = checked(args, &context.registry)?;
+        let planned = problems(args)?;
+        let problems: Vec<Problem> = planned
+            .iter()
+            .map(|p| collected_problem(p, results, args))
+            .collect();
+        let curves: Vec<PrecisionCurve> = (0..args.repeat)
+            .flat_map(|r| {
+                let solvers = &solvers;
+                planned.iter().flat_map(move |p| {
+                    solvers
+                        .iter()
+                        .filter_map(move |s| curve(results, &p.problem, s, r))
+                })
+            })
+            .collect();
+        let targets = targets();
+        let groups = solver_groups(&problems, &curves);
+        let table = equal_accuracy(&problems, &curves, &groups, &targets, args.headline);
+        let profiles = profiles(&problems, &curves, &table);
+        Ok(PrecisionReport {
+            schema_version: SCHEMA_VERSION,
+            metadata: context.metadata.clone(),
+            bank: args.bank.display().to_string(),
+            max_iterations: args.max_iterations,
+            repeats: args.repeat,
+            headline_cost: args.headline,
+            targets,
+            problems,
+            groups,
+            curves,
+            table,
+            profiles,
+        })
+    }
+
+    fn metadata<'a>(&self, report: &'a PrecisionReport) -> &'a Metadata {
+        &report.metadata
+    }
+
+    fn markdown(&self, report: &PrecisionReport) -> String {
+        precision_markdown(report)
+    }
+
+    fn charts(&self, report: &PrecisionReport) -> Vec<Chart> {
+        precision_charts(report)
+    }
+
+    fn write_csv(&self, dir: &Path, report: &PrecisionReport) -> Result<usize> {
+        write_csv(&dir.join("precision.csv"), precision_rows(report))?;
+        Ok(1)
+    }
+}

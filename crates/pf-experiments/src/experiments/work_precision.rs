@@ -1,0 +1,407 @@
+//! The analysis of work-precision curves (docs/design.md §5.13), pure functions of the
+//! curves: each solver's cost to reach each accuracy target, the groups of solvers that
+//! compute the same iterates, ties, the plain iteration's contraction, and performance
+//! profiles (Dolan and Moré 2002) and data profiles (Moré and Wild 2009) over every
+//! (problem, target) pair.
+
+use std::collections::BTreeMap;
+
+use pf_schema::{
+    AccuracyMeasure, CostMeasure, EqualAccuracy, PrecisionCurve, PrecisionPoint, Problem,
+    ProfileCurve, Profiles, ReachedCost, SolverGroup, Target,
+};
+
+use super::stats::spread_of;
+
+/// Two accuracy curves agree when every common point differs by at most this share of the
+/// larger: solvers that compute the same iterates in exact arithmetic differ by rounding,
+/// which a non-contracting iteration (`neighbor_count`) amplifies to about 1e-3 over 300
+/// iterations, while an accelerator changes the accuracy by far more within a few.
+const SAME_ITERATES: f64 = 1e-3;
+
+/// Curves of the same iterates may stop (at the finest target) this many iterations apart.
+const SAME_LENGTH: usize = 2;
+
+/// Work counts within this share of the best are tied with it (the count is exact; the
+/// share only absorbs a constant difference such as a preparation).
+const WORK_TIE: f64 = 0.01;
+
+/// The factors of a performance profile: 1 to 100, 12 per decade.
+pub(crate) fn profile_factors() -> Vec<f64> {
+    (0..=24).map(|i| 10f64.powf(i as f64 / 12.0)).collect()
+}
+
+/// The budgets of a data profile: 1 to 10,000 first iterations, 8 per decade.
+pub(crate) fn data_budgets() -> Vec<f64> {
+    (0..=32).map(|i| 10f64.powf(i as f64 / 8.0)).collect()
+}
+
+/// The accuracy of a point by `measure`, if it has one.
+fn accuracy(p: &PrecisionPoint, measure: AccuracyMeasure) -> Option<f64> {
+    match measure {
+        AccuracyMeasure::Density => Some(p.density_mean),
+        AccuracyMeasure::Distance => p.distance_rms_d,
+    }
+}
+
+/// The cost of a point by `measure`.
+fn cost(p: &PrecisionPoint, measure: CostMeasure) -> f64 {
+    match measure {
+        CostMeasure::Wall => p.wall_ms,
+        CostMeasure::Cpu => p.cpu_ms,
+        CostMeasure::Work => p.work.units as f64,
+    }
+}
+
+/// The first point of `curve` that reaches `target`.
+fn first_reaching<'a>(curve: &'a PrecisionCurve, target: &Target) -> Option<&'a PrecisionPoint> {
+    curve
+        .points
+        .iter()
+        .find(|p| accuracy(p, target.measure).is_some_and(|a| a <= target.value))
+}
+
+/// The curves of one solver on one problem, by repeat.
+type Trials<'a> = Vec<&'a PrecisionCurve>;
+
+/// The curves by problem, then by solver (in the order the solvers first appear).
+fn by_problem(curves: &[PrecisionCurve]) -> BTreeMap<&str, Vec<(&str, Trials<'_>)>> {
+    let mut out: BTreeMap<&str, Vec<(&str, Trials)>> = BTreeMap::new();
+    for c in curves {
+        let solvers = out.entry(c.problem.as_str()).or_default();
+        match solvers.iter_mut().find(|(s, _)| *s == c.solver) {
+            Some((_, trials)) => trials.push(c),
+            None => solvers.push((c.solver.as_str(), vec![c])),
+        }
+    }
+    out
+}
+
+/// A solver's cost to reach `target` over its trials: reached only if every trial reaches
+/// it (at the same iteration, since the iterates do not depend on the timing).
+fn reached(solver: &str, group: usize, trials: &[&PrecisionCurve], target: &Target) -> ReachedCost {
+    let firsts: Option<Vec<&PrecisionPoint>> =
+        trials.iter().map(|c| first_reaching(c, target)).collect();
+    let spread = |m: CostMeasure, f: &[&PrecisionPoint]| {
+        spread_of(&f.iter().map(|p| cost(p, m)).collect::<Vec<_>>())
+    };
+    match firsts.filter(|f| !f.is_empty()) {
+        Some(f) => ReachedCost {
+            solver: solver.to_string(),
+            group,
+            iteration: Some(f[0].iteration),
+            wall_ms: Some(spread(CostMeasure::Wall, &f)),
+            cpu_ms: Some(spread(CostMeasure::Cpu, &f)),
+            work_units: Some(f[0].work.units),
+            tied_with_best: false,
+        },
+        None => ReachedCost {
+            solver: solver.to_string(),
+            group,
+            iteration: None,
+            wall_ms: None,
+            cpu_ms: None,
+            work_units: None,
+            tied_with_best: false,
+        },
+    }
+}
+
+/// The median cost of a reached target by `measure` (none: not reached).
+pub(crate) fn median_cost(r: &ReachedCost, measure: CostMeasure) -> Option<f64> {
+    match measure {
+        CostMeasure::Wall => r.wall_ms.as_ref().map(|s| s.median),
+        CostMeasure::Cpu => r.cpu_ms.as_ref().map(|s| s.median),
+        CostMeasure::Work => r.work_units.map(|w| w as f64),
+    }
+}
+
+/// Whether `r`'s cost by `measure` cannot be told from `best`'s: overlapping intervals of
+/// the median for the timed measures, within [`WORK_TIE`] for counted work.
+fn tied(r: &ReachedCost, best: &ReachedCost, measure: CostMeasure) -> bool {
+    match measure {
+        CostMeasure::Wall => {
+            matches!((&r.wall_ms, &best.wall_ms), (Some(a), Some(b)) if a.overlaps(b))
+        }
+        CostMeasure::Cpu => {
+            matches!((&r.cpu_ms, &best.cpu_ms), (Some(a), Some(b)) if a.overlaps(b))
+        }
+        CostMeasure::Work => match (r.work_units, best.work_units) {
+            (Some(a), Some(b)) => (a as f64) <= (b as f64) * (1.0 + WORK_TIE),
+            _ => false,
+        },
+    }
+}
+
+/// The targets that apply to `problem`: every density target; the distance targets only
+/// where its fixed point is certified.
+fn targets_of<'a>(problem: &Problem, targets: &'a [Target]) -> impl Iterator<Item = &'a Target> {
+    let certified = problem.fixed_point.as_ref().is_some_and(|f| f.certified);
+    targets
+        .iter()
+        .filter(move |t| t.measure == AccuracyMeasure::Density || certified)
+}
+
+/// The equal-accuracy rows: per problem and applicable target, every solver's cost, the
+/// cheapest by `headline` first, those tied with it marked, those that never reach it last.
+pub(crate) fn equal_accuracy(
+    problems: &[Problem],
+    curves: &[PrecisionCurve],
+    groups: &[SolverGroup],
+    targets: &[Target],
+    headline: CostMeasure,
+) -> Vec<EqualAccuracy> {
+    let by = by_problem(curves);
+    let mut rows = Vec::new();
+    for problem in problems {
+        let Some(solvers) = by.get(problem.id.as_str()) else {
+            continue;
+        };
+        for target in targets_of(problem, targets) {
+            let mut costs: Vec<ReachedCost> = solvers
+                .iter()
+                .map(|(s, trials)| {
+                    let group = group_of(groups, &problem.formulation, s);
+                    reached(s, group, trials, target)
+                })
+                .collect();
+            let key = |r: &ReachedCost| median_cost(r, headline).unwrap_or(f64::INFINITY);
+            costs.sort_by(|a, b| key(a).total_cmp(&key(b)));
+            if let Some(best) = costs.first().cloned().filter(|b| b.iteration.is_some()) {
+                for r in &mut costs {
+                    r.tied_with_best = tied(r, &best, headline);
+                }
+            }
+            rows.push(EqualAccuracy {
+                problem: problem.id.clone(),
+                target: *target,
+                costs,
+            });
+        }
+    }
+    rows
+}
+
+/// The group of `solver` in `formulation` (0 when it is in none).
+fn group_of(groups: &[SolverGroup], formulation: &str, solver: &str) -> usize {
+    groups
+        .iter()
+        .find(|g| g.formulation == formulation && g.solvers.iter().any(|s| s == solver))
+        .map_or(0, |g| g.group)
+}
+
+/// Whether two curves have the same accuracy at every common iteration and about the same
+/// length.
+fn same_iterates(a: &PrecisionCurve, b: &PrecisionCurve) -> bool {
+    let close = |x: f64, y: f64| (x - y).abs() <= SAME_ITERATES * x.abs().max(y.abs()) + 1e-300;
+    a.points.len().abs_diff(b.points.len()) <= SAME_LENGTH
+        && !a.points.is_empty()
+        && !b.points.is_empty()
+        && a.points.iter().zip(&b.points).all(|(p, q)| {
+            close(p.density_mean, q.density_mean)
+                && match (p.distance_rms_d, q.distance_rms_d) {
+                    (Some(x), Some(y)) => close(x, y),
+                    (None, None) => true,
+                    _ => false,
+                }
+        })
+}
+
+/// The groups of solvers whose first trials agree on every problem of a formulation, each
+/// group's solvers in the order they first appear, groups numbered from 1 per formulation.
+pub(crate) fn solver_groups(problems: &[Problem], curves: &[PrecisionCurve]) -> Vec<SolverGroup> {
+    let by = by_problem(curves);
+    let mut formulations: Vec<&str> = problems.iter().map(|p| p.formulation.as_str()).collect();
+    formulations.dedup();
+    let mut groups = Vec::new();
+    for formulation in formulations {
+        let of_it: Vec<&Vec<(&str, Trials)>> = problems
+            .iter()
+            .filter(|p| p.formulation == formulation)
+            .filter_map(|p| by.get(p.id.as_str()))
+            .collect();
+        let mut solvers: Vec<&str> = of_it
+            .iter()
+            .flat_map(|s| s.iter().map(|(n, _)| *n))
+            .collect();
+        let mut seen = std::collections::BTreeSet::new();
+        solvers.retain(|s| seen.insert(*s));
+        let agree = |a: &str, b: &str| {
+            of_it.iter().all(|list| {
+                let first = |n: &str| list.iter().find(|(s, _)| *s == n).map(|(_, t)| t[0]);
+                matches!((first(a), first(b)), (Some(x), Some(y)) if same_iterates(x, y))
+            })
+        };
+        let mut formed: Vec<Vec<String>> = Vec::new();
+        for s in solvers {
+            match formed.iter_mut().find(|g| agree(&g[0], s)) {
+                Some(g) => g.push(s.to_string()),
+                None => formed.push(vec![s.to_string()]),
+            }
+        }
+        groups.extend(
+            formed
+                .into_iter()
+                .enumerate()
+                .map(|(i, solvers)| SolverGroup {
+                    formulation: formulation.to_string(),
+                    group: i + 1,
+                    solvers,
+                }),
+        );
+    }
+    groups
+}
+
+/// The plain iteration's contraction on one curve: the geometric mean of the residual
+/// ratios `r(k+1) / r(k)` over the second half of the curve (none below 4 points or with a
+/// non-positive residual).
+pub(crate) fn contraction(curve: &PrecisionCurve) -> Option<f64> {
+    let r: Vec<f64> = curve.points.iter().map(|p| p.residual_d).collect();
+    if r.len() < 4 || r.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return None;
+    }
+    let half = &r[r.len() / 2..];
+    let logs: f64 = half.windows(2).map(|w| (w[1] / w[0]).ln()).sum();
+    Some((logs / (half.len() - 1) as f64).exp())
+}
+
+/// The performance and data profiles of every formulation under every cost measure, over
+/// the equal-accuracy rows (each row one problem); a solver that never reaches a row's
+/// target fails it.
+pub(crate) fn profiles(
+    problems: &[Problem],
+    curves: &[PrecisionCurve],
+    rows: &[EqualAccuracy],
+) -> Vec<Profiles> {
+    let formulation_of = |id: &str| {
+        problems
+            .iter()
+            .find(|p| p.id == id)
+            .map(|p| p.formulation.clone())
+    };
+    let mut formulations: Vec<String> = problems.iter().map(|p| p.formulation.clone()).collect();
+    formulations.dedup();
+    let firsts = first_iteration_costs(curves);
+    let mut out = Vec::new();
+    for formulation in &formulations {
+        let of_it: Vec<&EqualAccuracy> = rows
+            .iter()
+            .filter(|r| formulation_of(&r.problem).as_ref() == Some(formulation))
+            .collect();
+        for measure in CostMeasure::ALL {
+            let unit = |r: &EqualAccuracy| firsts.get(&(r.problem.clone(), measure)).copied();
+            out.push(Profiles {
+                formulation: formulation.clone(),
+                cost: measure,
+                problems: of_it.len(),
+                performance: performance_profile(&of_it, measure),
+                data: data_profile(&of_it, measure, &unit),
+            });
+        }
+    }
+    out
+}
+
+/// The cheapest first-iteration cost of each problem, by measure: the unit of its data
+/// profile (the cost of one iteration of the cheapest solver).
+fn first_iteration_costs(curves: &[PrecisionCurve]) -> BTreeMap<(String, CostMeasure), f64> {
+    let mut out: BTreeMap<(String, CostMeasure), f64> = BTreeMap::new();
+    for c in curves {
+        let Some(first) = c.points.first() else {
+            continue;
+        };
+        for m in CostMeasure::ALL {
+            let v = cost(first, m);
+            let e = out.entry((c.problem.clone(), m)).or_insert(f64::INFINITY);
+            *e = e.min(v);
+        }
+    }
+    out
+}
+
+/// The solvers of `rows`, in the order they first appear.
+fn solvers_of(rows: &[&EqualAccuracy]) -> Vec<String> {
+    let mut solvers: Vec<String> = Vec::new();
+    for r in rows {
+        for c in &r.costs {
+            if !solvers.contains(&c.solver) {
+                solvers.push(c.solver.clone());
+            }
+        }
+    }
+    solvers
+}
+
+/// The cost of `solver` in `row` by `measure` (none: failed or absent).
+fn cost_in(row: &EqualAccuracy, solver: &str, measure: CostMeasure) -> Option<f64> {
+    row.costs
+        .iter()
+        .find(|c| c.solver == solver)
+        .and_then(|c| median_cost(c, measure))
+}
+
+/// `rho_s(f)`: the share of rows in which solver s's cost is at most f times the row's
+/// best (rows that no solver reaches count against every solver).
+pub(crate) fn performance_profile(
+    rows: &[&EqualAccuracy],
+    measure: CostMeasure,
+) -> Vec<ProfileCurve> {
+    let best: Vec<Option<f64>> = rows
+        .iter()
+        .map(|r| {
+            r.costs
+                .iter()
+                .filter_map(|c| median_cost(c, measure))
+                .min_by(f64::total_cmp)
+        })
+        .collect();
+    share_curves(rows, measure, &profile_factors(), |i, f| {
+        best[i].map(|b| f * b)
+    })
+}
+
+/// `d_s(alpha)`: the share of rows in which solver s's cost is at most alpha units of the
+/// row's problem (its cheapest first iteration).
+fn data_profile(
+    rows: &[&EqualAccuracy],
+    measure: CostMeasure,
+    unit: &dyn Fn(&EqualAccuracy) -> Option<f64>,
+) -> Vec<ProfileCurve> {
+    let units: Vec<Option<f64>> = rows.iter().map(|r| unit(r)).collect();
+    share_curves(rows, measure, &data_budgets(), |i, a| {
+        units[i].map(|u| a * u)
+    })
+}
+
+/// For each solver and each x of `xs`, the share of rows whose cost is at most
+/// `limit(row, x)` (a row without a limit counts as failed).
+fn share_curves(
+    rows: &[&EqualAccuracy],
+    measure: CostMeasure,
+    xs: &[f64],
+    limit: impl Fn(usize, f64) -> Option<f64>,
+) -> Vec<ProfileCurve> {
+    let n = rows.len().max(1) as f64;
+    solvers_of(rows)
+        .into_iter()
+        .map(|solver| {
+            let points = xs
+                .iter()
+                .map(|&x| {
+                    let solved = rows
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, r)| {
+                            // A relative margin keeps a cost equal to the limit inside it.
+                            matches!((cost_in(r, &solver, measure), limit(*i, x)),
+                                (Some(c), Some(l)) if c <= l * (1.0 + 1e-12))
+                        })
+                        .count();
+                    (x, solved as f64 / n)
+                })
+                .collect();
+            ProfileCurve { solver, points }
+        })
+        .collect()
+}

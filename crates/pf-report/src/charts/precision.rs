@@ -1,0 +1,146 @@
+//! Work-precision charts, built from the report alone: accuracy against cost per problem
+//! (log-log, every solver, the trials' spread as horizontal bars), and the performance and
+//! data profiles of each formulation and cost measure.
+
+use super::super::chart::{Body, Chart, Series};
+use pf_schema::{CostMeasure, PrecisionCurve, PrecisionPoint, PrecisionReport, Problem};
+
+/// A cost of a point by `measure`.
+fn cost(p: &PrecisionPoint, measure: CostMeasure) -> f64 {
+    match measure {
+        CostMeasure::Wall => p.wall_ms,
+        CostMeasure::Cpu => p.cpu_ms,
+        CostMeasure::Work => p.work.units as f64,
+    }
+}
+
+/// One solver's work-precision series on `problem`: the first trial's accuracy at each
+/// iteration against the median cost of the trials there, the trials' range as bars.
+fn series(
+    curves: &[&PrecisionCurve],
+    measure: CostMeasure,
+    accuracy: fn(&PrecisionPoint) -> Option<f64>,
+) -> Series {
+    let first = curves[0];
+    let mut s = Series::line(first.solver.clone(), Vec::new());
+    for (k, p) in first.points.iter().enumerate() {
+        let Some(y) = accuracy(p) else { continue };
+        let mut costs: Vec<f64> = curves
+            .iter()
+            .filter_map(|c| c.points.get(k))
+            .map(|q| cost(q, measure))
+            .collect();
+        costs.sort_by(f64::total_cmp);
+        let median = costs[costs.len() / 2];
+        s.points.push((median, y));
+        if costs.len() > 1 {
+            s.x_bars.push((costs[0], costs[costs.len() - 1], y));
+        }
+    }
+    s
+}
+
+/// The work-precision chart of one problem and one accuracy.
+fn problem_chart(
+    r: &PrecisionReport,
+    problem: &Problem,
+    (stem, y_label): (&str, &str),
+    accuracy: fn(&PrecisionPoint) -> Option<f64>,
+) -> Chart {
+    let mut solvers: Vec<&str> = Vec::new();
+    for c in r.curves.iter().filter(|c| c.problem == problem.id) {
+        if !solvers.contains(&c.solver.as_str()) {
+            solvers.push(&c.solver);
+        }
+    }
+    let measure = r.headline_cost;
+    let series = solvers
+        .iter()
+        .filter_map(|s| {
+            let trials: Vec<&PrecisionCurve> = r
+                .curves
+                .iter()
+                .filter(|c| c.problem == problem.id && c.solver == *s && !c.points.is_empty())
+                .collect();
+            (!trials.is_empty()).then(|| series(&trials, measure, accuracy))
+        })
+        .collect();
+    Chart {
+        stem: format!("{stem}-{}", pf_schema::path_safe(&problem.id)),
+        title: format!(
+            "Work-precision: {} ({} particles)",
+            problem.id, problem.fluid_particles
+        ),
+        x_label: format!(
+            "cost to iteration k ({}, {} threads)",
+            measure.label(),
+            r.metadata.threads
+        ),
+        y_label: y_label.to_string(),
+        body: Body::Series {
+            series,
+            x_log: true,
+            y_log: true,
+            mark: None,
+        },
+    }
+}
+
+/// Every chart of the report.
+pub fn precision_charts(r: &PrecisionReport) -> Vec<Chart> {
+    let mut charts = Vec::new();
+    for p in &r.problems {
+        let density = ("precision_density", "mean density error (fraction of rho0)");
+        charts.push(problem_chart(r, p, density, |q| Some(q.density_mean)));
+        if p.fixed_point.as_ref().is_some_and(|f| f.certified) {
+            let distance = (
+                "precision_distance",
+                "RMS distance to the fixed point X* (d)",
+            );
+            charts.push(problem_chart(r, p, distance, |q| q.distance_rms_d));
+        }
+    }
+    for prof in &r.profiles {
+        let name = format!("{}-{:?}", prof.formulation, prof.cost).to_lowercase();
+        let curves = |c: &[pf_schema::ProfileCurve]| {
+            c.iter()
+                .map(|c| Series::line(c.solver.clone(), c.points.clone()))
+                .collect()
+        };
+        charts.push(Chart {
+            stem: format!("performance_profile-{name}"),
+            title: format!(
+                "Performance profile, {} ({}, {} problems)",
+                prof.formulation,
+                prof.cost.label(),
+                prof.problems
+            ),
+            x_label: "factor f of the best solver's cost (ratio)".into(),
+            y_label: "share of problems solved within f (fraction)".into(),
+            body: Body::Series {
+                series: curves(&prof.performance),
+                x_log: true,
+                y_log: false,
+                mark: None,
+            },
+        });
+        charts.push(Chart {
+            stem: format!("data_profile-{name}"),
+            title: format!(
+                "Data profile, {} ({}, {} problems)",
+                prof.formulation,
+                prof.cost.label(),
+                prof.problems
+            ),
+            x_label: "budget (multiples of the problem's cheapest first iteration)".into(),
+            y_label: "share of problems solved within the budget (fraction)".into(),
+            body: Body::Series {
+                series: curves(&prof.data),
+                x_log: true,
+                y_log: false,
+                mark: None,
+            },
+        });
+    }
+    charts
+}
