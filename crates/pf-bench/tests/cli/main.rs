@@ -10,6 +10,7 @@ mod errors;
 mod interrupt;
 mod perf;
 mod plan_work_collect;
+mod precision;
 mod reproduce_all;
 mod run;
 mod solvers;

@@ -405,3 +405,123 @@ fn share_curves(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pf_schema::CountedWork;
+
+    fn point(iteration: usize, cpu_ms: f64, density_mean: f64) -> PrecisionPoint {
+        PrecisionPoint {
+            iteration,
+            wall_ms: cpu_ms,
+            cpu_ms,
+            work: CountedWork {
+                units: (cpu_ms * 10.0) as u64,
+                ..CountedWork::default()
+            },
+            density_mean,
+            density_p99: density_mean,
+            density_max: density_mean,
+            residual_d: density_mean,
+            distance_rms_d: None,
+            distance_max_d: None,
+        }
+    }
+
+    /// A curve whose iteration k costs `step * k` ms and reaches density 10^-k.
+    fn curve(problem: &str, solver: &str, step: f64, iterations: usize) -> PrecisionCurve {
+        PrecisionCurve {
+            problem: problem.into(),
+            solver: solver.into(),
+            repeat: 0,
+            points: (1..=iterations)
+                .map(|k| point(k, step * k as f64, 10f64.powi(-(k as i32))))
+                .collect(),
+            message: None,
+        }
+    }
+
+    fn problem(id: &str) -> Problem {
+        Problem {
+            id: id.into(),
+            scene_name: "s".into(),
+            time_s: 0.0,
+            state_file: String::new(),
+            fluid_particles: 1,
+            formulation: "selection".into(),
+            relaxation: "none".into(),
+            fixed_point: None,
+            contraction: None,
+        }
+    }
+
+    #[test]
+    fn profiles_of_a_hand_made_table_are_known() {
+        // Two problems, one target (1e-3: iteration 3 of every curve). On p1, A costs 3 ms and
+        // B 6 ms; on p2, A stops after 2 iterations (fails) and B costs 6 ms.
+        let problems = [problem("p1"), problem("p2")];
+        let curves = [
+            curve("p1", "A", 1.0, 5),
+            curve("p1", "B", 2.0, 5),
+            curve("p2", "A", 1.0, 2),
+            curve("p2", "B", 2.0, 5),
+        ];
+        let target = [Target {
+            measure: AccuracyMeasure::Density,
+            value: 1e-3,
+        }];
+        let groups = solver_groups(&problems, &curves);
+        let rows = equal_accuracy(&problems, &curves, &groups, &target, CostMeasure::Cpu);
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].costs[0].solver, "A");
+        assert_eq!(rows[0].costs[0].cpu_ms.as_ref().unwrap().median, 3.0);
+        assert_eq!(rows[1].costs[0].solver, "B");
+        assert_eq!(rows[1].costs[1].iteration, None);
+        let all = profiles(&problems, &curves, &rows);
+        let cpu = all.iter().find(|p| p.cost == CostMeasure::Cpu).unwrap();
+        let at = |c: &ProfileCurve, f: f64| {
+            c.points
+                .iter()
+                .find(|(x, _)| (x - f).abs() < 1e-9)
+                .unwrap()
+                .1
+        };
+        let (a, b) = (&cpu.performance[0], &cpu.performance[1]);
+        assert_eq!((a.solver.as_str(), b.solver.as_str()), ("A", "B"));
+        // A is best on p1 and fails p2: 1/2 at every factor. B is best on p2 and within a
+        // factor 2 on p1: 1/2 below 2, 1 from 2 on.
+        assert_eq!(at(a, 1.0), 0.5);
+        assert_eq!(at(a, 100.0), 0.5);
+        assert_eq!(at(b, 1.0), 0.5);
+        assert_eq!(at(b, 10f64.powf(3.0 / 12.0)), 0.5);
+        assert_eq!(at(b, 10f64.powf(4.0 / 12.0)), 1.0);
+        // The data profile's unit is the cheapest first iteration, 1 ms on both problems:
+        // A solves p1 within 3 units; B both within 6.
+        let (da, db) = (&cpu.data[0], &cpu.data[1]);
+        let budget = |i: i32| 10f64.powf(i as f64 / 8.0);
+        assert_eq!(at(da, budget(3)), 0.0); // 2.37 units
+        assert_eq!(at(da, budget(4)), 0.5); // 3.16 units
+        assert_eq!(at(db, budget(6)), 0.0); // 5.62 units
+        assert_eq!(at(db, budget(7)), 1.0); // 7.50 units
+        // The same accuracies on p1, but A's curve on p2 ends three iterations early: two
+        // groups. With A's p2 curve as long as B's they would be one.
+        assert_eq!(groups.len(), 2);
+        let whole = [
+            curves[0].clone(),
+            curves[1].clone(),
+            curve("p2", "A", 1.0, 5),
+            curves[3].clone(),
+        ];
+        assert_eq!(solver_groups(&problems, &whole).len(), 1);
+    }
+
+    #[test]
+    fn the_contraction_is_the_mean_ratio_of_the_late_residuals() {
+        let mut c = curve("p", "A", 1.0, 8);
+        for (k, p) in c.points.iter_mut().enumerate() {
+            p.residual_d = 0.9f64.powi(k as i32);
+        }
+        assert!((contraction(&c).unwrap() - 0.9).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,187 @@
+//! `pfbench bank` and `pfbench precision` on a tiny scene: the bank's states, a step from
+//! one of them equal to the original run's, the per-iteration records, and a certified
+//! fixed point whose residual the test recomputes with the core alone.
+
+use std::ops::ControlFlow;
+use std::path::Path;
+
+use crate::common::{json, pfbench, stderr};
+
+/// A dam break of about 300 particles with relaxation `none` (a contracting iteration).
+const TINY: &str = r#"{
+  "name": "tiny_dam",
+  "particle_radius": 0.05,
+  "rest_density": 1000,
+  "gravity": [0, -9.81, 0],
+  "container": { "min": [-1, 0, -0.3], "max": [1, 1.6, 0.3] },
+  "fluid_blocks": [ { "min": [-1, 0, -0.3], "max": [-0.2, 0.8, 0.3] } ],
+  "time_step": { "fixed": 0.004 },
+  "stiffness": 50000,
+  "formulation": "selection",
+  "projection": { "relaxation": "none" },
+  "stop": { "tau": 1e-3, "max_iterations": 100 },
+  "steps": 10
+}"#;
+
+fn run_ok(args: &[&str]) {
+    let o = pfbench(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+}
+
+/// The bank of the tiny scene at 0.02 and 0.1 s, in `dir/bank`.
+fn bank(dir: &Path) -> std::path::PathBuf {
+    let scene = dir.join("tiny.json");
+    std::fs::write(&scene, TINY).unwrap();
+    let bank = dir.join("bank");
+    let (s, b) = (scene.to_str().unwrap(), bank.to_str().unwrap());
+    run_ok(&["bank", s, "--times", "0.02,0.1", "--out", b, "--quiet"]);
+    bank
+}
+
+#[test]
+fn a_bank_state_resumes_the_original_run_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let bank = bank(dir.path());
+    let manifest = json(&bank.join("bank.json"));
+    let states = manifest["scenes"][0]["states"].as_array().unwrap().clone();
+    assert_eq!(states.len(), 2);
+    // The state at 0.02 s is the start of step 6 (h = 4 ms); run 5 steps from the scene and
+    // one more, and one step from the state: the same positions to the bit.
+    assert_eq!(states[0]["step"], 5);
+    let file = bank.join(states[0]["file"].as_str().unwrap());
+    let (saved, hash) = pf_schema::read_state(&file).unwrap();
+    assert_eq!(hash, states[0]["sha256"].as_str().unwrap());
+    let scene = pf_scenes::parse(&saved.scene, "state").unwrap();
+    let mut from_state = pf_scenes::world::resume(&scene, saved.state).unwrap();
+    let original = pf_scenes::parse(TINY, "tiny").unwrap();
+    let mut from_start = pf_scenes::World::build(&original)
+        .unwrap()
+        .into_stepper()
+        .unwrap();
+    let mut solver = pf_solvers::from_spec("diagonal").unwrap();
+    for _ in 0..5 {
+        from_start.step(&mut solver).unwrap();
+    }
+    for stepper in [&mut from_start, &mut from_state] {
+        stepper.step(&mut solver).unwrap();
+    }
+    assert_eq!(
+        from_start.fluid().positions_by_id(),
+        from_state.fluid().positions_by_id()
+    );
+    assert_eq!(from_start.time().to_bits(), from_state.time().to_bits());
+}
+
+#[test]
+fn precision_records_every_iteration_and_certifies_the_fixed_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let bank = bank(dir.path());
+    let out = dir.path().join("wp");
+    run_ok(&[
+        "precision",
+        bank.to_str().unwrap(),
+        "--times",
+        "0.1",
+        "--relaxations",
+        "none",
+        "--solvers",
+        "diagonal,jacobi-1,chebyshev",
+        "--repeat",
+        "2",
+        "--max-iterations",
+        "60",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let report = json(&out.join("precision.json"));
+    let problem = &report["problems"][0];
+    assert_eq!(problem["fixed_point"]["certified"], true, "{problem}");
+    let residual = problem["fixed_point"]["residual_d"].as_f64().unwrap();
+    assert!(residual <= 1e-9, "{residual}");
+    let curves = report["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), 6, "3 solvers x 2 trials");
+    for c in curves {
+        let points = c["points"].as_array().unwrap();
+        assert!(!points.is_empty() && points.len() <= 60, "{}", c["solver"]);
+        let column = |k: &str| -> Vec<f64> {
+            points
+                .iter()
+                .map(|p| p[k].as_f64().or(p["work"][k].as_f64()).unwrap())
+                .collect()
+        };
+        for k in ["wall_ms", "cpu_ms", "units"] {
+            let v = column(k);
+            assert!(v.windows(2).all(|w| w[1] >= w[0]), "{k} falls: {v:?}");
+            assert!(v[0] > 0.0, "{k}");
+        }
+        for (k, p) in points.iter().enumerate() {
+            assert_eq!(p["iteration"], k + 1);
+            assert!(p["distance_rms_d"].as_f64().unwrap() <= p["distance_max_d"].as_f64().unwrap());
+        }
+    }
+    // diagonal and jacobi-1 compute the same iterates in selection: one group.
+    let groups = report["groups"].as_array().unwrap();
+    let of = |s: &str| {
+        groups
+            .iter()
+            .position(|g| g["solvers"].as_array().unwrap().iter().any(|n| n == s))
+    };
+    assert_eq!(of("diagonal"), of("jacobi-1"));
+    assert_ne!(of("diagonal"), of("chebyshev"));
+    recompute_residual(&bank, &out);
+    for stem in [
+        "performance_profile-selection-cpu",
+        "data_profile-selection-work",
+    ] {
+        assert!(out.join(format!("{stem}.png")).is_file(), "{stem}");
+    }
+    assert!(out.join("precision.csv").is_file() && out.join("precision.md").is_file());
+}
+
+/// The plain map's residual at the certified fixed point, evaluated with the core alone on
+/// the step from the bank state: at most the bound (with a margin for the evaluation's own
+/// rounding).
+fn recompute_residual(bank: &Path, out: &Path) {
+    let manifest = json(&bank.join("bank.json"));
+    let state = bank.join(manifest["scenes"][0]["states"][1]["file"].as_str().unwrap());
+    let (saved, _) = pf_schema::read_state(&state).unwrap();
+    let scene = pf_scenes::parse(&saved.scene, "state").unwrap();
+    let mut stepper = pf_scenes::world::resume(&scene, saved.state).unwrap();
+    let certify = std::fs::read_dir(out.join("cases"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("certify-")
+        })
+        .unwrap();
+    let fixed = pf_schema::read_positions(&certify.join("fixed_point.bin")).unwrap();
+    let mut exact = pf_solvers::from_spec("diagonal").unwrap();
+    let mut solver = pf_solvers::from_spec("diagonal").unwrap();
+    let mut residual = f64::NAN;
+    stepper
+        .step_observed(&mut solver, &mut |o| {
+            let mut inertial = Vec::new();
+            let mut scratch = pf_core::observe::IterateScratch::default();
+            exact
+                .backend_mut()
+                .prepare(&o.step.context(&mut inertial))
+                .unwrap();
+            o.step
+                .plain_map(exact.backend_mut(), &fixed, &mut scratch)
+                .unwrap();
+            let largest = scratch
+                .image()
+                .iter()
+                .zip(&fixed)
+                .map(|(g, x)| (g - x).norm())
+                .fold(0.0, f64::max);
+            residual = largest / o.step.spacing();
+            ControlFlow::Break(())
+        })
+        .unwrap();
+    assert!(residual <= 1.5e-9, "recomputed residual {residual:e}");
+}
