@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::defaults::reference_solver;
 use super::options::{OutputOptions, split_specs};
-use super::work_precision::{contraction, equal_accuracy, profiles, solver_groups};
+use super::work_precision::{contraction, equal_accuracy, first_reaching, profiles, solver_groups};
 use crate::execute::runner::Results;
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
@@ -268,6 +268,40 @@ fn curve(
     })
 }
 
+/// Every iteration of a curve kept in the report through this one, then about
+/// [`KEPT_PER_DECADE`] per decade (the cases' summaries keep every iteration).
+const KEPT_EVERY: usize = 20;
+/// Iterations kept per decade beyond [`KEPT_EVERY`].
+const KEPT_PER_DECADE: f64 = 20.0;
+
+/// `curve` as the report keeps it: every iteration to [`KEPT_EVERY`], then log-spaced ones,
+/// the first to reach each target and the last (the table is computed before thinning).
+fn thinned(curve: &PrecisionCurve, targets: &[Target]) -> PrecisionCurve {
+    let grid = |k: usize| {
+        k <= KEPT_EVERY || {
+            let at = |k: usize| ((k as f64).log10() * KEPT_PER_DECADE).floor();
+            at(k) != at(k - 1)
+        }
+    };
+    let reaching: Vec<usize> = targets
+        .iter()
+        .filter_map(|t| first_reaching(curve, t))
+        .map(|p| p.iteration)
+        .collect();
+    let last = curve.points.last().map(|p| p.iteration);
+    PrecisionCurve {
+        points: curve
+            .points
+            .iter()
+            .filter(|p| {
+                grid(p.iteration) || reaching.contains(&p.iteration) || Some(p.iteration) == last
+            })
+            .cloned()
+            .collect(),
+        ..curve.clone()
+    }
+}
+
 /// `pfbench precision`: work-precision over a bank of states.
 pub(crate) struct Precision;
 
@@ -327,6 +361,7 @@ impl Experiment for Precision {
         let groups = solver_groups(&problems, &curves);
         let table = equal_accuracy(&problems, &curves, &groups, &targets, args.headline);
         let profiles = profiles(&problems, &curves, &table);
+        let curves = curves.iter().map(|c| thinned(c, &targets)).collect();
         Ok(PrecisionReport {
             schema_version: SCHEMA_VERSION,
             metadata: context.metadata.clone(),

@@ -54,7 +54,10 @@ fn cost(p: &PrecisionPoint, measure: CostMeasure) -> f64 {
 }
 
 /// The first point of `curve` that reaches `target`.
-fn first_reaching<'a>(curve: &'a PrecisionCurve, target: &Target) -> Option<&'a PrecisionPoint> {
+pub(crate) fn first_reaching<'a>(
+    curve: &'a PrecisionCurve,
+    target: &Target,
+) -> Option<&'a PrecisionPoint> {
     curve
         .points
         .iter()
