@@ -5,8 +5,9 @@
 # The state files (cases/*/states/*.state) and the cases' full curves are not committed;
 # this script regenerates them, and bank.json's hashes tell whether they came out the same.
 #
-# Environment: SIZES (default "30k"), FORMULATIONS (default "selection"), TIMES (requested
-# bank times to measure; default: all eight), REPEAT (default 3), PFBENCH (the binary).
+# Environment: SIZES (default "30k"), FORMULATIONS (default "selection"), BANK_TIMES (the
+# bank's times; default: pfbench bank's eight), TIMES (those of them to measure; default:
+# all), REPEAT (default 3), SOLVERS, PFBENCH (the binary).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
@@ -18,7 +19,10 @@ REPEAT=${REPEAT:-3}
 SOLVERS=${SOLVERS:-diagonal,jacobi,jacobi-1,cg,cg-1,ldlt,chebyshev,chebyshev:rho=0.89,chebyshev:rho=adaptive,jacobi-1+anderson}
 for size in $SIZES; do
   bank=results/precision/bank_$size
-  "$PFBENCH" bank "bench-scenes/dam_break_$size.json" --out "$bank" --resume --quiet
+  bank_times=()
+  [ -n "${BANK_TIMES:-}" ] && bank_times=(--times "$BANK_TIMES")
+  "$PFBENCH" bank "bench-scenes/dam_break_$size.json" "${bank_times[@]}" --out "$bank" \
+    --resume --quiet
   for formulation in ${FORMULATIONS//,/ }; do
     times=()
     [ -n "${TIMES:-}" ] && times=(--times "$TIMES")

@@ -38,7 +38,9 @@ pub use experiments::options::{
     parse_share, parse_stop_measure, parse_taus, parse_time_step,
 };
 pub use experiments::perf::PerfOptions;
-pub use experiments::precision::{DENSITY_TARGETS, DISTANCE_TARGETS, PrecisionOptions};
+pub use experiments::precision::{
+    DENSITY_TARGETS, DISTANCE_TARGETS, PrecisionOptions, QUICK_TIMES,
+};
 pub use experiments::single_run::{RunOptions, run_single};
 pub use experiments::snapshot::{SnapshotOptions, snapshot};
 pub use experiments::stability::{STABILITY_SOLVERS, StabilityOptions};

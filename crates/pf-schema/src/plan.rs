@@ -105,7 +105,7 @@ pub enum Task {
     /// `steps` steps, then one step of at most `max_iterations` outer iterations, each
     /// measured (accuracy and cost, docs/design.md §5.13), against the fixed point of the
     /// case named in `needs` where it is certified; the step ends early once the iterate
-    /// reaches `density_target` and, with a fixed point, `distance_target_d`.
+    /// reaches `distance_target_d` (without a certified fixed point: `density_target`).
     Precision {
         /// The exact backend whose plain map gives the residual.
         exact: String,

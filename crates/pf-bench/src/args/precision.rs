@@ -16,8 +16,9 @@ fn parse_cost(text: &str) -> Result<CostMeasure, String> {
 /// Options of `pfbench precision`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct PrecisionArgs {
-    /// The bank written by `pfbench bank`: its directory or its bank.json.
-    pub bank: PathBuf,
+    /// The bank written by `pfbench bank`: its directory or its bank.json; none: a bank of
+    /// the built-in small dam break at 0.5 s, made first in OUT/bank (the main job).
+    pub bank: Option<PathBuf>,
     /// Only the bank's states at these requested times (s), comma-separated.
     #[arg(long, value_delimiter = ',', value_parser = parse_non_negative)]
     pub times: Option<Vec<f64>>,

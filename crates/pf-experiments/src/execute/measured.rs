@@ -159,7 +159,8 @@ pub(crate) fn certified_fixed_point(
 
 /// One step of at most `K_max` outer iterations, each measured: its cost (wall, CPU,
 /// counted work) and its accuracy (density error, residual, distance to the fixed point);
-/// ends early once the finest targets are reached. A solver failure ends the log there.
+/// ends early once the finest distance target is reached (without a fixed point: the finest
+/// density target). A solver failure ends the log there.
 pub(crate) fn precision(
     stepper: &mut Stepper,
     solver: &mut Solver,
@@ -184,8 +185,12 @@ pub(crate) fn precision(
     let result = observed_step(stepper, solver, stop, pool, |o, t| {
         match point(o, t, meter, fixed.as_deref(), &mut scratch) {
             Ok(p) => {
-                let reached = p.density_mean <= density_target
-                    && p.distance_rms_d.is_none_or(|r| r <= distance_target_d);
+                // With a fixed point, its distance decides: the fixed point's own density
+                // error may lie above the finest density target.
+                let reached = match p.distance_rms_d {
+                    Some(r) => r <= distance_target_d,
+                    None => p.density_mean <= density_target,
+                };
                 points.push(p);
                 match reached {
                     true => ControlFlow::Break(()),

@@ -9,10 +9,12 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
 
+use super::bank::{Bank, BankOptions};
 use super::defaults::reference_solver;
 use super::options::{OutputOptions, split_specs};
 use super::work_precision::{contraction, equal_accuracy, first_reaching, profiles, solver_groups};
-use crate::execute::runner::Results;
+use crate::conduct::{AnyExperiment as _, Env, Mode};
+use crate::execute::runner::{Results, Runner};
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
 use pf_report::{Chart, precision_charts, precision_markdown, precision_rows};
@@ -27,11 +29,15 @@ pub const DENSITY_TARGETS: &[f64] = &[1e-3, 1e-4, 1e-5, 1e-6];
 /// The RMS distances to the fixed point of the targets (d).
 pub const DISTANCE_TARGETS: &[f64] = &[3e-2, 1e-2, 3e-3, 1e-3];
 
+/// The times of the bank made when none is given (s): the wave at the far wall.
+pub const QUICK_TIMES: &[f64] = &[0.5];
+
 /// Options of `pfbench precision`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PrecisionOptions {
-    /// The bank: its directory or its `bank.json`.
-    pub bank: PathBuf,
+    /// The bank: its directory or its `bank.json`; none: a bank of the built-in small dam
+    /// break at [`QUICK_TIMES`], made in the result directory first (the main job).
+    pub bank: Option<PathBuf>,
     /// Only the bank's states at these requested times (s); none: every state.
     pub times: Option<Vec<f64>>,
     /// Solver specs, comma-separated.
@@ -67,7 +73,10 @@ struct PlannedProblem {
 }
 
 /// The bank's manifest and the directory its files are named from.
-fn read_bank(path: &Path) -> Result<(BankReport, PathBuf)> {
+fn read_bank(path: Option<&Path>) -> Result<(BankReport, PathBuf)> {
+    let Some(path) = path else {
+        bail!("give the bank (a directory written by `pfbench bank`) to plan precision");
+    };
     let (file, dir) = match path.is_dir() {
         true => (path.join("bank.json"), path.to_path_buf()),
         false => (
@@ -93,7 +102,7 @@ fn curve_id(problem: &Problem, solver: &str, repeat: usize) -> String {
 
 /// Every problem of the options, from the bank.
 fn problems(args: &PrecisionOptions) -> Result<Vec<PlannedProblem>> {
-    let (bank, dir) = read_bank(&args.bank)?;
+    let (bank, dir) = read_bank(args.bank.as_deref())?;
     let mut out = Vec::new();
     for scene in &bank.scenes {
         let wanted = |t: f64| {
@@ -134,7 +143,7 @@ fn problems(args: &PrecisionOptions) -> Result<Vec<PlannedProblem>> {
         }
     }
     if out.is_empty() {
-        bail!("--bank {}: no state to measure", args.bank.display());
+        bail!("{}: no state to measure", shown(args));
     }
     Ok(out)
 }
@@ -302,6 +311,37 @@ fn thinned(curve: &PrecisionCurve, targets: &[Target]) -> PrecisionCurve {
     }
 }
 
+/// The bank as the report names it.
+fn shown(args: &PrecisionOptions) -> String {
+    args.bank
+        .as_ref()
+        .map_or("(none)".into(), |b| b.display().to_string())
+}
+
+/// The bank of the built-in small dam break at [`QUICK_TIMES`], made (or, when complete,
+/// kept) in `bank/` of the result directory; returns its directory.
+fn quick_bank(context: &Context, quiet: bool) -> Result<PathBuf> {
+    let dir = context.dir.join("bank");
+    let options = BankOptions {
+        scenes: Vec::new(),
+        times: QUICK_TIMES.to_vec(),
+        solver: None,
+        output: OutputOptions {
+            threads: Some(context.threads),
+            out: Some(dir.clone()),
+            force: false,
+            resume: true,
+            quiet,
+        },
+    };
+    let env = Env {
+        registry: context.registry.clone(),
+        child_exe: None,
+    };
+    Bank.conduct(serde_json::to_value(options)?, Mode::Run, &env)?;
+    Ok(dir)
+}
+
 /// `pfbench precision`: work-precision over a bank of states.
 pub(crate) struct Precision;
 
@@ -327,7 +367,31 @@ impl Experiment for Precision {
 
     fn subject(&self, args: &PrecisionOptions, registry: &Registry) -> Result<String> {
         checked(args, registry)?;
-        Ok(problems(args)?[0].problem.scene_name.clone())
+        match args.bank {
+            Some(_) => Ok(problems(args)?[0].problem.scene_name.clone()),
+            None => Ok("dam_break_small".into()),
+        }
+    }
+
+    fn run(
+        &self,
+        args: &PrecisionOptions,
+        context: &Context,
+        runner: &mut Runner,
+    ) -> Result<PrecisionReport> {
+        let args = match args.bank {
+            Some(_) => args.clone(),
+            None => PrecisionOptions {
+                bank: Some(quick_bank(context, args.output.quiet)?),
+                ..args.clone()
+            },
+        };
+        let planned = self.plan(&args, context)?;
+        let results = runner.run(&planned.plan)?;
+        if results.interrupted {
+            eprintln!("interrupted: writing the reports of the runs done");
+        }
+        self.collect(&args, context, &results)
     }
 
     fn plan(&self, args: &PrecisionOptions, context: &Context) -> Result<Planned> {
@@ -365,7 +429,7 @@ impl Experiment for Precision {
         Ok(PrecisionReport {
             schema_version: SCHEMA_VERSION,
             metadata: context.metadata.clone(),
-            bank: args.bank.display().to_string(),
+            bank: shown(args),
             max_iterations: args.max_iterations,
             repeats: args.repeat,
             headline_cost: args.headline,

@@ -270,8 +270,9 @@ pub(crate) fn contraction(curve: &PrecisionCurve) -> Option<f64> {
 }
 
 /// The performance and data profiles of every formulation under every cost measure, over
-/// the equal-accuracy rows (each row one problem); a solver that never reaches a row's
-/// target fails it.
+/// the equal-accuracy rows that some solver reaches (each row one problem; a target below
+/// what even the fixed point reaches tells no solver from another); a solver that never
+/// reaches a row's target fails it.
 pub(crate) fn profiles(
     problems: &[Problem],
     curves: &[PrecisionCurve],
@@ -291,6 +292,7 @@ pub(crate) fn profiles(
         let of_it: Vec<&EqualAccuracy> = rows
             .iter()
             .filter(|r| formulation_of(&r.problem).as_ref() == Some(formulation))
+            .filter(|r| r.costs.iter().any(|c| c.iteration.is_some()))
             .collect();
         for measure in CostMeasure::ALL {
             let unit = |r: &EqualAccuracy| firsts.get(&(r.problem.clone(), measure)).copied();
@@ -345,7 +347,7 @@ fn cost_in(row: &EqualAccuracy, solver: &str, measure: CostMeasure) -> Option<f6
 }
 
 /// `rho_s(f)`: the share of rows in which solver s's cost is at most f times the row's
-/// best (rows that no solver reaches count against every solver).
+/// best.
 pub(crate) fn performance_profile(
     rows: &[&EqualAccuracy],
     measure: CostMeasure,
