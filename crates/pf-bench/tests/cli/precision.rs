@@ -115,9 +115,22 @@ fn precision_records_every_iteration_and_certifies_the_fixed_point() {
             assert!(v.windows(2).all(|w| w[1] >= w[0]), "{k} falls: {v:?}");
             assert!(v[0] > 0.0, "{k}");
         }
-        for (k, p) in points.iter().enumerate() {
-            assert_eq!(p["iteration"], k + 1);
-            assert!(p["distance_rms_d"].as_f64().unwrap() <= p["distance_max_d"].as_f64().unwrap());
+        // Every iteration to 20, then thinned: the iterations rise, the first 20 one by one.
+        let k: Vec<u64> = points
+            .iter()
+            .map(|p| p["iteration"].as_u64().unwrap())
+            .collect();
+        assert!(k.windows(2).all(|w| w[1] > w[0]), "{k:?}");
+        assert!(
+            k.iter()
+                .take(20)
+                .enumerate()
+                .all(|(i, &k)| k == i as u64 + 1),
+            "{k:?}"
+        );
+        for p in points {
+            let (rms, max) = (p["distance_rms_d"].as_f64(), p["distance_max_d"].as_f64());
+            assert!(rms.unwrap() <= max.unwrap());
         }
     }
     // diagonal and jacobi-1 compute the same iterates in selection: one group.

@@ -19,6 +19,7 @@ use super::observer::NoObserver;
 use crate::error::{Context as _, ExperimentError, Result, bail};
 use pf_schema::CaseSummary;
 use pf_schema::RunStatus;
+use pf_schema::TaskOutput;
 use pf_schema::copy_inputs;
 use pf_schema::read;
 use pf_schema::write_json;
@@ -445,16 +446,41 @@ fn run_in_child(exe: &Path, dir: &Path, case: &Case) -> CaseSummary {
     }
 }
 
-/// One line on how a case ended.
+/// One line on how a case ended: its steps' figures, or what its task's one step found.
 fn describe(s: &CaseSummary) -> String {
     let f = &s.figures;
-    let mut line = format!(
-        "{}, {:.2} ms/step, {:.2} outer it./step, density error {:.3}%",
-        s.status.name(),
-        f.mean_ms_per_step,
-        f.outer_iterations_per_step,
-        100.0 * f.density_error_mean
-    );
+    let status = s.status.name();
+    let mut line = match &s.output {
+        TaskOutput::Certified {
+            iterations,
+            residual_d,
+            certified,
+            ..
+        } => format!(
+            "{status}, residual {residual_d:.2e} d after {iterations} iterations ({})",
+            if *certified {
+                "certified"
+            } else {
+                "not certified"
+            }
+        ),
+        TaskOutput::Precision { points, .. } => match points.last() {
+            Some(p) => format!(
+                "{status}, {} iterations, density error {:.2e}{}",
+                p.iteration,
+                p.density_mean,
+                p.distance_rms_d
+                    .map_or(String::new(), |d| format!(", {d:.2e} d from X*"))
+            ),
+            None => format!("{status}, no iteration"),
+        },
+        _ => format!(
+            "{status}, {:.2} ms/step, {:.2} outer it./step, density error {:.3}%",
+            f.mean_ms_per_step,
+            f.outer_iterations_per_step,
+            100.0 * f.density_error_mean
+        ),
+    };
     if let Some(m) = &s.message {
         line.push_str(&format!(" ({m})"));
     }
