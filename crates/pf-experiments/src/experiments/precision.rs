@@ -26,8 +26,9 @@ use pf_solvers::Registry;
 
 /// The mean density errors of the targets (fractions of rho0).
 pub const DENSITY_TARGETS: &[f64] = &[1e-3, 1e-4, 1e-5, 1e-6];
-/// The RMS distances to the fixed point of the targets (d).
-pub const DISTANCE_TARGETS: &[f64] = &[3e-2, 1e-2, 3e-3, 1e-3];
+/// The RMS distances to the fixed point of the targets (d): the ladder to 1e-3 d, then on
+/// to 1e-5 d, since one outer iteration often lands within 3e-3 d of X* already.
+pub const DISTANCE_TARGETS: &[f64] = &[3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5];
 
 /// The times of the bank made when none is given (s): the wave at the far wall.
 pub const QUICK_TIMES: &[f64] = &[0.5];
