@@ -7,15 +7,9 @@ use std::path::{Path, PathBuf};
 use pf_experiments::Experiments;
 use pf_experiments::commands::plot;
 
-const REPORTS: [&str; 5] = [
-    "table.json",
-    "sweep.json",
-    "convergence.json",
-    "stability.json",
-    "validate.json",
-];
-
-fn results_dirs() -> Vec<PathBuf> {
+/// Every directory under results/ (outside `runs/` and `cases/`) that holds the report of
+/// an experiment of the list, with that report's file name.
+fn results_dirs(experiments: &Experiments) -> Vec<(PathBuf, &'static str)> {
     let results = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../results");
     let mut found = Vec::new();
     let mut stack = vec![results];
@@ -29,8 +23,8 @@ fn results_dirs() -> Vec<PathBuf> {
                 stack.push(path);
             }
         }
-        if REPORTS.iter().any(|r| dir.join(r).is_file()) {
-            found.push(dir);
+        if let Some(e) = experiments.of_dir(&dir) {
+            found.push((dir, e.report_file()));
         }
     }
     found.sort();
@@ -39,18 +33,21 @@ fn results_dirs() -> Vec<PathBuf> {
 
 #[test]
 fn every_committed_result_directory_redraws_from_its_json() {
-    let dirs = results_dirs();
+    let experiments = Experiments::builtin();
+    let dirs = results_dirs(&experiments);
     assert!(dirs.len() >= 7, "found only {dirs:?}");
-    for dir in dirs {
+    for (dir, report) in dirs {
         let copy = tempfile::tempdir().unwrap();
-        for report in REPORTS {
-            if dir.join(report).is_file() {
-                std::fs::copy(dir.join(report), copy.path().join(report)).unwrap();
-            }
-        }
-        let written = plot(&Experiments::builtin(), copy.path())
-            .unwrap_or_else(|e| panic!("{}: {e:#}", dir.display()));
-        assert!(!written.is_empty(), "{}: no charts", dir.display());
+        std::fs::copy(dir.join(report), copy.path().join(report)).unwrap();
+        let written =
+            plot(&experiments, copy.path()).unwrap_or_else(|e| panic!("{}: {e:#}", dir.display()));
+        // The reports of a bank, a perf table and a rho tuning have no charts; every other
+        // report draws some.
+        assert!(
+            !written.is_empty() || ["bank.json", "perf.json", "tune.json"].contains(&report),
+            "{}: no charts",
+            dir.display()
+        );
         for file in written {
             let bytes = std::fs::metadata(&file).unwrap().len();
             assert!(bytes > 1000, "{}: {bytes} bytes", file.display());

@@ -28,7 +28,7 @@ pub use markdown::compare::{table_markdown, table1_markdown};
 pub use markdown::convergence::convergence_markdown;
 pub use markdown::diff::diff_markdown;
 pub use markdown::perf::perf_markdown;
-pub use markdown::precision::{bank_markdown, precision_markdown};
+pub use markdown::precision::{bank_markdown, precision_markdown, precision_summary, target_label};
 pub use markdown::run::run_text;
 pub use markdown::stability::{matrix_markdown, stability_markdown};
 pub use markdown::sweep::{sweep_text, tune_text};

@@ -13,6 +13,7 @@ pub(crate) mod options;
 pub(crate) mod perf;
 pub(crate) mod phases;
 pub(crate) mod precision;
+pub(crate) mod precision_diff;
 pub(crate) mod rho;
 pub(crate) mod setup;
 pub(crate) mod single_run;

@@ -12,14 +12,17 @@ use serde::{Deserialize, Serialize};
 use super::bank::{Bank, BankOptions};
 use super::defaults::reference_solver;
 use super::options::{OutputOptions, split_specs};
+use super::precision_diff::precision_diff;
 use super::work_precision::{contraction, equal_accuracy, first_reaching, profiles, solver_groups};
 use crate::conduct::{AnyExperiment as _, Env, Mode};
 use crate::execute::runner::{Results, Runner};
 use crate::execute::solver::check_specs;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::{Chart, precision_charts, precision_markdown, precision_rows};
+use pf_report::{Chart, precision_charts, precision_markdown, precision_rows, precision_summary};
 use pf_scenes::format::{FormulationSpec, RelaxationSpec};
-use pf_schema::{AccuracyMeasure, BankReport, Certificate, CostMeasure, Metadata, Target};
+use pf_schema::{
+    AccuracyMeasure, BankReport, Certificate, CostMeasure, DiffReport, Metadata, Target,
+};
 use pf_schema::{Case, Plan, SceneOverrides, SceneSource, Task, TaskOutput, path_safe};
 use pf_schema::{PrecisionCurve, PrecisionReport, Problem, SCHEMA_VERSION, write_csv};
 use pf_solvers::Registry;
@@ -449,6 +452,14 @@ impl Experiment for Precision {
 
     fn markdown(&self, report: &PrecisionReport) -> String {
         precision_markdown(report)
+    }
+
+    fn diff(&self, old: &PrecisionReport, new: &PrecisionReport) -> Option<DiffReport> {
+        Some(precision_diff(old, new))
+    }
+
+    fn printed(&self, report: &PrecisionReport) -> String {
+        precision_summary(report)
     }
 
     fn charts(&self, report: &PrecisionReport) -> Vec<Chart> {

@@ -40,7 +40,7 @@ pub fn bank_markdown(r: &BankReport) -> String {
 }
 
 /// A target as the tables print it.
-pub(crate) fn target_label(t: &Target) -> String {
+pub fn target_label(t: &Target) -> String {
     match t.measure {
         AccuracyMeasure::Density => format!("density {:.0e}", t.value),
         AccuracyMeasure::Distance => format!("distance {:.0e} d", t.value),
@@ -267,6 +267,18 @@ fn profile_tables(r: &PrecisionReport, s: &mut String) {
         }
         s.push('\n');
     }
+}
+
+/// What the command prints: the answer, the cost measures side by side and the problems
+/// (the whole report is in `precision.md`).
+pub fn precision_summary(r: &PrecisionReport) -> String {
+    let mut s = String::new();
+    answer(r, &mut s);
+    problems(r, &mut s);
+    s.push_str(
+        "The equal-accuracy table, the solver groups and the profiles are in precision.md.\n",
+    );
+    s
 }
 
 /// The whole report (Markdown).
