@@ -92,12 +92,7 @@ pub trait Experiment: Send + Sync + 'static {
         context: &Context,
         runner: &mut Runner,
     ) -> Result<Self::Report, ExperimentError> {
-        let planned = self.plan(options, context)?;
-        let results = runner.run(&planned.plan)?;
-        if results.interrupted {
-            eprintln!("interrupted: writing the reports of the runs done");
-        }
-        self.collect(options, context, &results)
+        plan_run_collect(self, options, context, runner)
     }
     /// The report's metadata.
     fn metadata<'a>(&self, report: &'a Self::Report) -> &'a Metadata;
@@ -119,4 +114,20 @@ pub trait Experiment: Send + Sync + 'static {
     fn diff(&self, _old: &Self::Report, _new: &Self::Report) -> Option<DiffReport> {
         None
     }
+}
+
+/// An experiment's plan, run here, then collected (complete cases only after Ctrl-C): what
+/// [`Experiment::run`] does unless an experiment runs rounds of its own.
+pub fn plan_run_collect<E: Experiment + ?Sized>(
+    experiment: &E,
+    options: &E::Options,
+    context: &Context,
+    runner: &mut Runner,
+) -> Result<E::Report, ExperimentError> {
+    let planned = experiment.plan(options, context)?;
+    let results = runner.run(&planned.plan)?;
+    if results.interrupted {
+        eprintln!("interrupted: writing the reports of the runs done");
+    }
+    experiment.collect(options, context, &results)
 }

@@ -21,7 +21,7 @@ mod list;
 
 pub use conduct::{AnyExperiment, Conducted, Env, Mode};
 pub use error::ExperimentError;
-pub use experiment::{Context, Experiment, Planned};
+pub use experiment::{Context, Experiment, Planned, plan_run_collect};
 pub use list::Experiments;
 
 pub use execute::interrupt::{catch_interrupt, interrupted};

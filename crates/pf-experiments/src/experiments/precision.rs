@@ -17,7 +17,7 @@ use super::work_precision::{contraction, equal_accuracy, first_reaching, profile
 use crate::conduct::{AnyExperiment as _, Env, Mode};
 use crate::execute::runner::{Results, Runner};
 use crate::execute::solver::check_specs;
-use crate::experiment::{Context, Experiment, Planned};
+use crate::experiment::{Context, Experiment, Planned, plan_run_collect};
 use pf_report::{Chart, precision_charts, precision_markdown, precision_rows, precision_summary};
 use pf_scenes::format::{FormulationSpec, RelaxationSpec};
 use pf_schema::{
@@ -390,12 +390,7 @@ impl Experiment for Precision {
                 ..args.clone()
             },
         };
-        let planned = self.plan(&args, context)?;
-        let results = runner.run(&planned.plan)?;
-        if results.interrupted {
-            eprintln!("interrupted: writing the reports of the runs done");
-        }
-        self.collect(&args, context, &results)
+        plan_run_collect(self, &args, context, runner)
     }
 
     fn plan(&self, args: &PrecisionOptions, context: &Context) -> Result<Planned> {

@@ -3,7 +3,9 @@
 //! data profiles of each formulation and cost measure.
 
 use super::super::chart::{Body, Chart, Series};
-use pf_schema::{CostMeasure, PrecisionCurve, PrecisionPoint, PrecisionReport, Problem};
+use pf_schema::{
+    CostMeasure, PrecisionCurve, PrecisionPoint, PrecisionReport, Problem, ProfileCurve, Profiles,
+};
 
 /// A cost of a point by `measure`.
 fn cost(p: &PrecisionPoint, measure: CostMeasure) -> f64 {
@@ -101,46 +103,60 @@ pub fn precision_charts(r: &PrecisionReport) -> Vec<Chart> {
         }
     }
     for prof in &r.profiles {
-        let name = format!("{}-{:?}", prof.formulation, prof.cost).to_lowercase();
-        let curves = |c: &[pf_schema::ProfileCurve]| {
-            c.iter()
-                .map(|c| Series::line(c.solver.clone(), c.points.clone()))
-                .collect()
-        };
-        charts.push(Chart {
-            stem: format!("performance_profile-{name}"),
-            title: format!(
-                "Performance profile, {} ({}, {} problems)",
-                prof.formulation,
-                prof.cost.label(),
-                prof.problems
-            ),
-            x_label: "factor f of the best solver's cost (ratio)".into(),
-            y_label: "share of problems solved within f (fraction)".into(),
-            body: Body::Series {
-                series: curves(&prof.performance),
-                x_log: true,
-                y_log: false,
-                mark: None,
-            },
-        });
-        charts.push(Chart {
-            stem: format!("data_profile-{name}"),
-            title: format!(
-                "Data profile, {} ({}, {} problems)",
-                prof.formulation,
-                prof.cost.label(),
-                prof.problems
-            ),
-            x_label: "budget (multiples of the problem's cheapest first iteration)".into(),
-            y_label: "share of problems solved within the budget (fraction)".into(),
-            body: Body::Series {
-                series: curves(&prof.data),
-                x_log: true,
-                y_log: false,
-                mark: None,
-            },
-        });
+        charts.push(profile_chart(prof, PERFORMANCE));
+        charts.push(profile_chart(prof, DATA));
     }
     charts
+}
+
+/// What a profile chart shows: its stem and title, its x axis, and its curves.
+struct ProfileKind {
+    stem: &'static str,
+    title: &'static str,
+    x_label: &'static str,
+    y_label: &'static str,
+    curves: fn(&Profiles) -> &[ProfileCurve],
+}
+
+const PERFORMANCE: ProfileKind = ProfileKind {
+    stem: "performance_profile",
+    title: "Performance profile",
+    x_label: "factor f of the best solver's cost (ratio)",
+    y_label: "share of problems solved within f (fraction)",
+    curves: |p| &p.performance,
+};
+
+const DATA: ProfileKind = ProfileKind {
+    stem: "data_profile",
+    title: "Data profile",
+    x_label: "budget (multiples of the problem's cheapest first iteration)",
+    y_label: "share of problems solved within the budget (fraction)",
+    curves: |p| &p.data,
+};
+
+/// One profile of a formulation and cost measure, each solver a line on a log x axis.
+fn profile_chart(prof: &Profiles, kind: ProfileKind) -> Chart {
+    let name = format!("{}-{:?}", prof.formulation, prof.cost).to_lowercase();
+    let series = (kind.curves)(prof)
+        .iter()
+        .map(|c| Series::line(c.solver.clone(), c.points.clone()))
+        .collect();
+    Chart {
+        stem: format!("{}-{name}", kind.stem),
+        title: format!(
+            "{}, {} ({}, {} problems)",
+            kind.title,
+            prof.formulation,
+            prof.cost.label(),
+            prof.problems
+        ),
+        x_label: kind.x_label.into(),
+        y_label: kind.y_label.into(),
+        body: Body::Series {
+            series,
+            x_log: true,
+            y_log: false,
+            mark: None,
+        },
+    }
 }
