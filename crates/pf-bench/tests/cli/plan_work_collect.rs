@@ -338,7 +338,38 @@ fn every_plannable_experiment_plans_works_and_collects_with_and_without_scene_fi
         "--tau",
         "1e-2",
     ];
+    // A bank below the working directory (planned inputs are relative paths under it).
+    let bank = format!("target/plan-test-bank-{}", std::process::id());
+    let o = pfbench_in(
+        &root(),
+        &["bank", "--times", "0.004", "--out", &bank, "-q"],
+        &[],
+    );
+    assert!(o.status.success(), "bank: {}", text(&o));
     let experiments: Vec<(&str, Vec<&str>, &str)> = vec![
+        (
+            "bank-builtin",
+            vec!["bank", "--times", "0.004"],
+            "bank.json",
+        ),
+        (
+            "precision-bank",
+            vec![
+                "precision",
+                &bank,
+                "--solvers",
+                "jacobi-1",
+                "--relaxations",
+                "none",
+                "--repeat",
+                "1",
+                "--max-iterations",
+                "5",
+                "--certify-iterations",
+                "20",
+            ],
+            "precision.json",
+        ),
         (
             "compare-builtin",
             [&["compare"][..], &compare].concat(),
@@ -476,4 +507,5 @@ fn every_plannable_experiment_plans_works_and_collects_with_and_without_scene_fi
         assert!(o.status.success(), "{name}: {}", text(&o));
         assert!(planned.join(report).is_file(), "{name}: no {report}");
     }
+    std::fs::remove_dir_all(root().join(&bank)).unwrap();
 }

@@ -76,18 +76,23 @@ struct PlannedProblem {
     finder: String,
 }
 
-/// The bank's manifest and the directory its files are named from.
-fn read_bank(path: Option<&Path>) -> Result<(BankReport, PathBuf)> {
+/// The bank's manifest file and the directory its files are named from.
+fn bank_files(path: Option<&Path>) -> Result<(PathBuf, PathBuf)> {
     let Some(path) = path else {
         bail!("give the bank (a directory written by `pfbench bank`) to plan precision");
     };
-    let (file, dir) = match path.is_dir() {
+    Ok(match path.is_dir() {
         true => (path.join("bank.json"), path.to_path_buf()),
         false => (
             path.to_path_buf(),
             path.parent().unwrap_or(Path::new("")).to_path_buf(),
         ),
-    };
+    })
+}
+
+/// The bank's manifest and the directory its files are named from.
+fn read_bank(path: Option<&Path>) -> Result<(BankReport, PathBuf)> {
+    let (file, dir) = bank_files(path)?;
     let bank: BankReport = pf_schema::read(&file).context("--bank")?;
     Ok((bank, dir))
 }
@@ -395,7 +400,13 @@ impl Experiment for Precision {
 
     fn plan(&self, args: &PrecisionOptions, context: &Context) -> Result<Planned> {
         let solvers = checked(args, &context.registry)?;
-        Ok(plan(args, &problems(args)?, &solvers, context.threads).into())
+        let plan = plan(args, &problems(args)?, &solvers, context.threads);
+        // The manifest goes with the states: the collector reads it again.
+        let (manifest, _) = bank_files(args.bank.as_deref())?;
+        Ok(Planned {
+            plan,
+            inputs: vec![manifest],
+        })
     }
 
     fn collect(
