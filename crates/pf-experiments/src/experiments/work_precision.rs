@@ -22,6 +22,12 @@ const SAME_ITERATES: f64 = 1e-3;
 /// Curves of the same iterates may stop (at the finest target) this many iterations apart.
 const SAME_LENGTH: usize = 2;
 
+/// The iterations two curves are compared over: rounding, which a non-contracting
+/// iteration amplifies, separates the exact solves beyond about 100 iterations of
+/// `neighbor_count` (measured on the 30k dam break), while an accelerator changes the
+/// accuracy within a few.
+const SAME_PREFIX: usize = 50;
+
 /// Work counts within this share of the best are tied with it (the count is exact; the
 /// share only absorbs a constant difference such as a preparation).
 const WORK_TIE: f64 = 0.01;
@@ -193,21 +199,26 @@ fn group_of(groups: &[SolverGroup], formulation: &str, solver: &str) -> usize {
         .map_or(0, |g| g.group)
 }
 
-/// Whether two curves have the same accuracy at every common iteration and about the same
-/// length.
+/// Whether two curves have the same accuracy at every common iteration of the first
+/// [`SAME_PREFIX`] and about the same length there.
 fn same_iterates(a: &PrecisionCurve, b: &PrecisionCurve) -> bool {
     let close = |x: f64, y: f64| (x - y).abs() <= SAME_ITERATES * x.abs().max(y.abs()) + 1e-300;
-    a.points.len().abs_diff(b.points.len()) <= SAME_LENGTH
+    let prefix = |n: usize| n.min(SAME_PREFIX);
+    prefix(a.points.len()).abs_diff(prefix(b.points.len())) <= SAME_LENGTH
         && !a.points.is_empty()
         && !b.points.is_empty()
-        && a.points.iter().zip(&b.points).all(|(p, q)| {
-            close(p.density_mean, q.density_mean)
-                && match (p.distance_rms_d, q.distance_rms_d) {
-                    (Some(x), Some(y)) => close(x, y),
-                    (None, None) => true,
-                    _ => false,
-                }
-        })
+        && a.points
+            .iter()
+            .zip(&b.points)
+            .take(SAME_PREFIX)
+            .all(|(p, q)| {
+                close(p.density_mean, q.density_mean)
+                    && match (p.distance_rms_d, q.distance_rms_d) {
+                        (Some(x), Some(y)) => close(x, y),
+                        (None, None) => true,
+                        _ => false,
+                    }
+            })
 }
 
 /// The groups of solvers whose first trials agree on every problem of a formulation, each
