@@ -1,33 +1,48 @@
 #!/usr/bin/env bash
-# The committed work-precision result (results/precision/): a bank of start states per
-# scene, then one step from every state with every solver, every outer iteration measured.
-# Resumable: run it again after an interruption and it goes on with the cases not done.
-# The state files (cases/*/states/*.state) and the cases' full curves are not committed;
-# this script regenerates them, and bank.json's hashes tell whether they came out the same.
+# The committed work-precision result (results/precision/): a bank of start states of the
+# 30k dam break at 0.15, 0.5 and 1.0 s (the first impact, the wave at the far wall, the
+# splash), then one step from every state with ten solvers under both relaxations, every
+# outer iteration measured, 3 interleaved trials; then a second sitting of one trial, to
+# see whether the ranking holds. Resumable: run it again after an interruption and it goes
+# on with the cases not done (cases made by another build are run again).
 #
-# Environment: SIZES (default "30k"), FORMULATIONS (default "selection"), BANK_TIMES (the
-# bank's times; default: pfbench bank's eight), TIMES (those of them to measure; default:
-# all), REPEAT (default 3), SOLVERS, PFBENCH (the binary).
+# The state files (bank_*/cases/*/states/*.state) and the measured cases' full curves are
+# not committed; this script regenerates them, and bank.json's hashes tell whether the
+# states came out the same.
+#
+# Environment: SIZES (default "30k"; "30k 88k" adds the 88k dam break), FORMULATIONS
+# (default "selection"), BANK_TIMES (default "0.15,0.5,1.0"), REPEAT (default 3), SOLVERS,
+# SITTING2 (default 1: the second sitting; 0: none), PFBENCH (the binary).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
 [ -x "$PFBENCH" ] || cargo build --release -p pf-bench
 SIZES=${SIZES:-30k}
 FORMULATIONS=${FORMULATIONS:-selection}
+BANK_TIMES=${BANK_TIMES:-0.15,0.5,1.0}
 REPEAT=${REPEAT:-3}
-# The Table 1 solvers, the sweep's best rho at 30k beside the paper's, adaptive rho, Anderson.
+SITTING2=${SITTING2:-1}
+# The Table 1 solvers, the sweep's best rho at 30k (results/accelerators/rho_dam_break_30k)
+# beside the paper's 0.925, adaptive rho, Anderson.
 SOLVERS=${SOLVERS:-diagonal,jacobi,jacobi-1,cg,cg-1,ldlt,chebyshev,chebyshev:rho=0.89,chebyshev:rho=adaptive,jacobi-1+anderson}
+precision() { # precision BANK OUT FORMULATION REPEAT
+  "$PFBENCH" precision "$1" --formulations "$3" --relaxations none,neighbor_count \
+    --solvers "$SOLVERS" --repeat "$4" --out "$2" --resume --quiet
+}
 for size in $SIZES; do
   bank=results/precision/bank_$size
-  bank_times=()
-  [ -n "${BANK_TIMES:-}" ] && bank_times=(--times "$BANK_TIMES")
-  "$PFBENCH" bank "bench-scenes/dam_break_$size.json" "${bank_times[@]}" --out "$bank" \
+  "$PFBENCH" bank "bench-scenes/dam_break_$size.json" --times "$BANK_TIMES" --out "$bank" \
     --resume --quiet
   for formulation in ${FORMULATIONS//,/ }; do
-    times=()
-    [ -n "${TIMES:-}" ] && times=(--times "$TIMES")
-    "$PFBENCH" precision "$bank" "${times[@]}" --formulations "$formulation" \
-      --relaxations none,neighbor_count --solvers "$SOLVERS" --repeat "$REPEAT" \
-      --out "results/precision/dam_break_${size}_$formulation" --resume
+    out=results/precision/dam_break_${size}_$formulation
+    precision "$bank" "$out" "$formulation" "$REPEAT"
+    [ "$SITTING2" = 1 ] && precision "$bank" "${out}_sitting2" "$formulation" 1
   done
+done
+# The pages without links to the uncommitted cases: each page is written with its cases
+# moved aside.
+for dir in results/precision/dam_break_*/; do
+  mv "$dir/cases" "$dir/cases.local"
+  "$PFBENCH" report "$dir" > /dev/null
+  mv "$dir/cases.local" "$dir/cases"
 done

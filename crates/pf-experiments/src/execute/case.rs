@@ -15,7 +15,6 @@ use super::measured::{Measure, Meter, certified_fixed_point, certify, precision}
 use super::observed_step::observed_step;
 use super::observer::Observer;
 use super::progress::step_bar;
-use super::runner::SUMMARY;
 use super::scene;
 use super::simulate::{Outcome, simulate};
 use super::solver::build_solver;
@@ -29,6 +28,9 @@ use pf_schema::{Case, SceneSource, Stop, Task};
 use pf_schema::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
 use pf_schema::{MachineState, Metadata, peak_rss_mib};
 use pf_schema::{read_positions, read_state, write_positions};
+
+/// The file that marks a case complete.
+pub(crate) const SUMMARY: &str = "summary.json";
 
 /// The file of a `Simulate` case's final positions, by particle id.
 pub(crate) const FINAL_POSITIONS: &str = "final_positions.bin";

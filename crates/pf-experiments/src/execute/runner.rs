@@ -13,6 +13,7 @@ use std::sync::Arc;
 
 use pf_solvers::Registry;
 
+use super::case::SUMMARY;
 use super::case::{Env, execute, failed_summary};
 use super::interrupt::interrupted;
 use super::observer::NoObserver;
@@ -24,9 +25,6 @@ use pf_schema::copy_inputs;
 use pf_schema::read;
 use pf_schema::write_json;
 use pf_schema::{Case, Plan, PlanOrigin, SceneSource};
-
-/// The file that marks a case complete.
-pub(crate) const SUMMARY: &str = "summary.json";
 
 /// The result directory of case `id` in the experiment directory `dir`.
 pub fn case_dir(dir: &Path, id: &str) -> PathBuf {
