@@ -41,7 +41,8 @@ pub use experiments::options::{
 };
 pub use experiments::perf::PerfOptions;
 pub use experiments::precision::{
-    DENSITY_TARGETS, DISTANCE_TARGETS, PrecisionOptions, QUICK_TIMES,
+    DENSITY_TARGETS, DISTANCE_TARGETS, PRECISION_SOLVERS, PrecisionOptions, QUICK_SOLVERS,
+    QUICK_TIMES,
 };
 pub use experiments::single_run::{RunOptions, run_single};
 pub use experiments::snapshot::{SnapshotOptions, snapshot};

@@ -22,9 +22,11 @@ pub struct PrecisionArgs {
     /// Only the bank's states at these requested times (s), comma-separated.
     #[arg(long, value_delimiter = ',', value_parser = parse_non_negative)]
     pub times: Option<Vec<f64>>,
-    /// Solver specs, comma-separated.
-    #[arg(long, default_value = STABILITY_SOLVERS)]
-    pub solvers: String,
+    /// Solver specs, comma-separated; default: the Table 1 six, Chebyshev with rho 0.89 and
+    /// adaptive, Anderson (without BANK, the main job: jacobi-1, ldlt, cg-1, chebyshev,
+    /// chebyshev:rho=adaptive, jacobi-1+anderson).
+    #[arg(long)]
+    pub solvers: Option<String>,
     /// The global systems' formulations, comma-separated (selection, centered).
     #[arg(long, value_delimiter = ',', value_parser = parse_formulation, default_value = "selection")]
     pub formulations: Vec<FormulationSpec>,

@@ -33,6 +33,16 @@ pub const DENSITY_TARGETS: &[f64] = &[1e-3, 1e-4, 1e-5, 1e-6];
 /// to 1e-5 d, since one outer iteration often lands within 3e-3 d of X* already.
 pub const DISTANCE_TARGETS: &[f64] = &[3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5];
 
+/// The solvers measured by default: Table 1's six, the sweep's best rho at 30k beside the
+/// paper's, adaptive rho and Anderson.
+pub const PRECISION_SOLVERS: &str = "diagonal,jacobi,jacobi-1,cg,cg-1,ldlt,chebyshev,chebyshev:rho=0.89,chebyshev:rho=adaptive,jacobi-1+anderson";
+
+/// The solvers of the main job (no bank given), sized to take about a minute on 2 cores:
+/// two of the exact solves, one CG iteration, Chebyshev with fixed and adaptive rho, and
+/// Anderson.
+pub const QUICK_SOLVERS: &str =
+    "jacobi-1,ldlt,cg-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson";
+
 /// The times of the bank made when none is given (s): the wave at the far wall.
 pub const QUICK_TIMES: &[f64] = &[0.5];
 
@@ -44,8 +54,9 @@ pub struct PrecisionOptions {
     pub bank: Option<PathBuf>,
     /// Only the bank's states at these requested times (s); none: every state.
     pub times: Option<Vec<f64>>,
-    /// Solver specs, comma-separated.
-    pub solvers: String,
+    /// Solver specs, comma-separated; none: [`PRECISION_SOLVERS`], or [`QUICK_SOLVERS`]
+    /// for the main job (no bank given).
+    pub solvers: Option<String>,
     /// The global systems' formulations.
     pub formulations: Vec<FormulationSpec>,
     /// The local projection's relaxations.
@@ -171,7 +182,11 @@ fn targets() -> Vec<Target> {
 }
 
 fn checked(args: &PrecisionOptions, registry: &Registry) -> Result<Vec<String>> {
-    let solvers = split_specs(&args.solvers);
+    let default = match args.bank {
+        Some(_) => PRECISION_SOLVERS,
+        None => QUICK_SOLVERS,
+    };
+    let solvers = split_specs(args.solvers.as_deref().unwrap_or(default));
     if solvers.is_empty() {
         bail!("--solvers: no solver given");
     }
@@ -392,6 +407,7 @@ impl Experiment for Precision {
             Some(_) => args.clone(),
             None => PrecisionOptions {
                 bank: Some(quick_bank(context, args.output.quiet)?),
+                solvers: Some(args.solvers.clone().unwrap_or(QUICK_SOLVERS.into())),
                 ..args.clone()
             },
         };
