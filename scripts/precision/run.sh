@@ -40,9 +40,12 @@ for size in $SIZES; do
   done
 done
 # The pages without links to the uncommitted cases: each page is written with its cases
-# moved aside.
+# moved out of the result directory, and moved back.
+aside=$(mktemp -d)
 for dir in results/precision/dam_break_*/; do
-  mv "$dir/cases" "$dir/cases.local"
+  dir=${dir%/}
+  mv "$dir/cases" "$aside/cases"
   "$PFBENCH" report "$dir" > /dev/null
-  mv "$dir/cases.local" "$dir/cases"
+  mv "$aside/cases" "$dir/cases"
 done
+rmdir "$aside"
