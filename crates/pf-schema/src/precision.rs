@@ -127,6 +127,25 @@ pub struct PrecisionPoint {
     pub distance_max_d: Option<f64>,
 }
 
+impl PrecisionPoint {
+    /// Its cost by `measure` (ms, or work units).
+    pub fn cost(&self, measure: CostMeasure) -> f64 {
+        match measure {
+            CostMeasure::Wall => self.wall_ms,
+            CostMeasure::Cpu => self.cpu_ms,
+            CostMeasure::Work => self.work.units as f64,
+        }
+    }
+
+    /// Its accuracy by `measure`, if it has one (a distance needs a certified X*).
+    pub fn accuracy(&self, measure: AccuracyMeasure) -> Option<f64> {
+        match measure {
+            AccuracyMeasure::Density => Some(self.density_mean),
+            AccuracyMeasure::Distance => self.distance_rms_d,
+        }
+    }
+}
+
 /// The fixed point of one step, as its search ended.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
@@ -254,6 +273,17 @@ pub struct ReachedCost {
     pub tied_with_best: bool,
 }
 
+impl ReachedCost {
+    /// The median cost by `measure` (none: not reached).
+    pub fn median_cost(&self, measure: CostMeasure) -> Option<f64> {
+        match measure {
+            CostMeasure::Wall => self.wall_ms.as_ref().map(|s| s.median),
+            CostMeasure::Cpu => self.cpu_ms.as_ref().map(|s| s.median),
+            CostMeasure::Work => self.work_units.map(|w| w as f64),
+        }
+    }
+}
+
 /// The equal-accuracy row of a problem and a target.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EqualAccuracy {
@@ -274,6 +304,18 @@ pub struct ProfileCurve {
     pub solver: String,
     /// `(factor or budget, share of problems)`, by factor.
     pub points: Vec<(f64, f64)>,
+}
+
+impl ProfileCurve {
+    /// The share at `x`: that of the last point at or below it (0 before the first).
+    pub fn share_at(&self, x: f64) -> f64 {
+        self.points
+            .iter()
+            .filter(|(p, _)| *p <= x * (1.0 + 1e-9))
+            .map(|(_, y)| *y)
+            .next_back()
+            .unwrap_or(0.0)
+    }
 }
 
 /// The performance and data profiles of one formulation under one cost measure.

@@ -70,13 +70,9 @@ fn largest_distance(a: &[Vec3], b: &[Vec3]) -> f64 {
 
 /// `(RMS, max)` of `|a_j - b_j|`.
 fn distances(a: &[Vec3], b: &[Vec3]) -> (f64, f64) {
-    let squares: Vec<f64> = a
-        .par_iter()
-        .zip(b.par_iter())
-        .map(|(a, b)| (a - b).norm_squared())
-        .collect();
-    let n = squares.len().max(1) as f64;
-    let rms = (squares.iter().sum::<f64>() / n).sqrt();
+    // A sequential sum: the same on every thread count, and cheap beside the plain map.
+    let sum: f64 = a.iter().zip(b).map(|(a, b)| (a - b).norm_squared()).sum();
+    let rms = (sum / a.len().max(1) as f64).sqrt();
     (rms, largest_distance(a, b))
 }
 

@@ -42,32 +42,15 @@ pub(crate) fn data_budgets() -> Vec<f64> {
     (0..=32).map(|i| 10f64.powf(i as f64 / 8.0)).collect()
 }
 
-/// The accuracy of a point by `measure`, if it has one.
-fn accuracy(p: &PrecisionPoint, measure: AccuracyMeasure) -> Option<f64> {
-    match measure {
-        AccuracyMeasure::Density => Some(p.density_mean),
-        AccuracyMeasure::Distance => p.distance_rms_d,
-    }
-}
-
-/// The cost of a point by `measure`.
-fn cost(p: &PrecisionPoint, measure: CostMeasure) -> f64 {
-    match measure {
-        CostMeasure::Wall => p.wall_ms,
-        CostMeasure::Cpu => p.cpu_ms,
-        CostMeasure::Work => p.work.units as f64,
-    }
-}
-
 /// The first point of `curve` that reaches `target`.
 pub(crate) fn first_reaching<'a>(
     curve: &'a PrecisionCurve,
     target: &Target,
 ) -> Option<&'a PrecisionPoint> {
-    curve
-        .points
-        .iter()
-        .find(|p| accuracy(p, target.measure).is_some_and(|a| a <= target.value))
+    curve.points.iter().find(|p| {
+        p.accuracy(target.measure)
+            .is_some_and(|a| a <= target.value)
+    })
 }
 
 /// The curves of one solver on one problem, by repeat.
@@ -92,7 +75,7 @@ fn reached(solver: &str, group: usize, trials: &[&PrecisionCurve], target: &Targ
     let firsts: Option<Vec<&PrecisionPoint>> =
         trials.iter().map(|c| first_reaching(c, target)).collect();
     let spread = |m: CostMeasure, f: &[&PrecisionPoint]| {
-        spread_of(&f.iter().map(|p| cost(p, m)).collect::<Vec<_>>())
+        spread_of(&f.iter().map(|p| p.cost(m)).collect::<Vec<_>>())
     };
     match firsts.filter(|f| !f.is_empty()) {
         Some(f) => ReachedCost {
@@ -113,15 +96,6 @@ fn reached(solver: &str, group: usize, trials: &[&PrecisionCurve], target: &Targ
             work_units: None,
             tied_with_best: false,
         },
-    }
-}
-
-/// The median cost of a reached target by `measure` (none: not reached).
-pub(crate) fn median_cost(r: &ReachedCost, measure: CostMeasure) -> Option<f64> {
-    match measure {
-        CostMeasure::Wall => r.wall_ms.as_ref().map(|s| s.median),
-        CostMeasure::Cpu => r.cpu_ms.as_ref().map(|s| s.median),
-        CostMeasure::Work => r.work_units.map(|w| w as f64),
     }
 }
 
@@ -174,7 +148,7 @@ pub(crate) fn equal_accuracy(
                     reached(s, group, trials, target)
                 })
                 .collect();
-            let key = |r: &ReachedCost| median_cost(r, headline).unwrap_or(f64::INFINITY);
+            let key = |r: &ReachedCost| r.median_cost(headline).unwrap_or(f64::INFINITY);
             costs.sort_by(|a, b| key(a).total_cmp(&key(b)));
             if let Some(best) = costs.first().cloned().filter(|b| b.iteration.is_some()) {
                 for r in &mut costs {
@@ -328,7 +302,7 @@ fn first_iteration_costs(curves: &[PrecisionCurve]) -> BTreeMap<(String, CostMea
             continue;
         };
         for m in CostMeasure::ALL {
-            let v = cost(first, m);
+            let v = first.cost(m);
             let e = out.entry((c.problem.clone(), m)).or_insert(f64::INFINITY);
             *e = e.min(v);
         }
@@ -354,7 +328,7 @@ fn cost_in(row: &EqualAccuracy, solver: &str, measure: CostMeasure) -> Option<f6
     row.costs
         .iter()
         .find(|c| c.solver == solver)
-        .and_then(|c| median_cost(c, measure))
+        .and_then(|c| c.median_cost(measure))
 }
 
 /// `rho_s(f)`: the share of rows in which solver s's cost is at most f times the row's
@@ -368,7 +342,7 @@ pub(crate) fn performance_profile(
         .map(|r| {
             r.costs
                 .iter()
-                .filter_map(|c| median_cost(c, measure))
+                .filter_map(|c| c.median_cost(measure))
                 .min_by(f64::total_cmp)
         })
         .collect();

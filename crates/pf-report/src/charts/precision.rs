@@ -7,15 +7,6 @@ use pf_schema::{
     CostMeasure, PrecisionCurve, PrecisionPoint, PrecisionReport, Problem, ProfileCurve, Profiles,
 };
 
-/// A cost of a point by `measure`.
-fn cost(p: &PrecisionPoint, measure: CostMeasure) -> f64 {
-    match measure {
-        CostMeasure::Wall => p.wall_ms,
-        CostMeasure::Cpu => p.cpu_ms,
-        CostMeasure::Work => p.work.units as f64,
-    }
-}
-
 /// One solver's work-precision series on `problem`: the first trial's accuracy at each
 /// iteration against the median cost of the trials there, the trials' range as bars.
 fn series(
@@ -30,7 +21,7 @@ fn series(
         let mut costs: Vec<f64> = curves
             .iter()
             .filter_map(|c| c.points.get(k))
-            .map(|q| cost(q, measure))
+            .map(|q| q.cost(measure))
             .collect();
         costs.sort_by(f64::total_cmp);
         let median = costs[costs.len() / 2];

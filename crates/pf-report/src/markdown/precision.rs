@@ -66,18 +66,10 @@ fn cost_text(r: &ReachedCost, measure: CostMeasure) -> String {
 
 /// The share at factor 1 of each solver's performance profile, best first.
 fn winners(p: &Profiles) -> Vec<(String, f64, f64)> {
-    let at = |points: &[(f64, f64)], f: f64| {
-        points
-            .iter()
-            .filter(|(x, _)| *x <= f * (1.0 + 1e-9))
-            .map(|(_, y)| *y)
-            .next_back()
-            .unwrap_or(0.0)
-    };
     let mut w: Vec<(String, f64, f64)> = p
         .performance
         .iter()
-        .map(|c| (c.solver.clone(), at(&c.points, 1.0), at(&c.points, 2.0)))
+        .map(|c| (c.solver.clone(), c.share_at(1.0), c.share_at(2.0)))
         .collect();
     w.sort_by(|a, b| b.1.total_cmp(&a.1).then(b.2.total_cmp(&a.2)));
     w
@@ -234,14 +226,6 @@ fn table(r: &PrecisionReport, s: &mut String) {
 /// best, and within 10, 100 and 1,000 first iterations.
 fn profile_tables(r: &PrecisionReport, s: &mut String) {
     s.push_str("## Performance and data profiles\n\nShare of problems a solver solves within a factor f of the best solver's cost (performance profile), and within a budget of B times the problem's cheapest first iteration (data profile); a problem a solver never reaches counts as failed.\n\n");
-    let at = |points: &[(f64, f64)], x: f64| {
-        points
-            .iter()
-            .filter(|(p, _)| *p <= x * (1.0 + 1e-9))
-            .map(|(_, y)| *y)
-            .next_back()
-            .unwrap_or(0.0)
-    };
     for p in &r.profiles {
         let _ = writeln!(
             s,
@@ -256,13 +240,13 @@ fn profile_tables(r: &PrecisionReport, s: &mut String) {
                 s,
                 "| `{}` | {} | {} | {} | {} | {} | {} | {} |",
                 perf.solver,
-                pct(at(&perf.points, 1.0)),
-                pct(at(&perf.points, 2.0)),
-                pct(at(&perf.points, 5.0)),
-                pct(at(&perf.points, 10.0)),
-                pct(at(&data.points, 10.0)),
-                pct(at(&data.points, 100.0)),
-                pct(at(&data.points, 1000.0)),
+                pct(perf.share_at(1.0)),
+                pct(perf.share_at(2.0)),
+                pct(perf.share_at(5.0)),
+                pct(perf.share_at(10.0)),
+                pct(data.share_at(10.0)),
+                pct(data.share_at(100.0)),
+                pct(data.share_at(1000.0)),
             );
         }
         s.push('\n');

@@ -11,11 +11,7 @@ fn group_best(row: &EqualAccuracy, group: usize, measure: CostMeasure) -> Option
     row.costs
         .iter()
         .filter(|c| c.group == group)
-        .filter_map(|c| match measure {
-            CostMeasure::Wall => c.wall_ms.as_ref().map(|s| s.median),
-            CostMeasure::Cpu => c.cpu_ms.as_ref().map(|s| s.median),
-            CostMeasure::Work => c.work_units.map(|w| w as f64),
-        })
+        .filter_map(|c| c.median_cost(measure))
         .min_by(f64::total_cmp)
 }
 
