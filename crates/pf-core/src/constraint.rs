@@ -2,8 +2,8 @@
 //! (docs/design.md §2.7, the paper's eq. 4 and section 2.2): for every constraint i, independently, the
 //! positions of i and its fluid neighbours are moved along the constraint gradient,
 //! `lambda = -C / (sum_j |grad_j C|^2 + eps)`, `p_j += lambda s_j grad_j C`, until
-//! `C <= tolerance` or `max_iterations` updates; `s_j = 1` (plain) or `s_j = n_j`
-//! (SPlisHSPlasH's relaxation). Boundary particles contribute to density but never move.
+//! `C <= tolerance` or `max_iterations` updates; `s_j = 1` (plain), `s_j = n_j`
+//! (SPlisHSPlasH's relaxation) or `s_j = gamma n_j` (damped). Boundary particles contribute to density but never move.
 
 use rayon::prelude::*;
 
@@ -17,13 +17,15 @@ use crate::parallel::ROW_CHUNK;
 use crate::{CubicSpline, Vec3};
 
 /// The step scale `s_j` of the local projection.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Relaxation {
     /// `s_j = 1`: a plain projection onto `C_i = 0`.
     None,
     /// `s_j = n_j = 1 + |N_j|`: SPlisHSPlasH's Projective Fluids relaxation, which compensates
     /// the averaging over the n_j constraints in the selection global step.
     NeighborCount,
+    /// `s_j = gamma n_j` with `0 < gamma <= 1`: SPlisHSPlasH's relaxation, damped.
+    Damped(f64),
 }
 
 /// Parameters of the local projection.
@@ -248,6 +250,7 @@ impl ConstraintSet<'_> {
         let scale = |j: usize| match params.relaxation {
             Relaxation::None => 1.0,
             Relaxation::NeighborCount => nb.constraints_of(j) as f64,
+            Relaxation::Damped(gamma) => gamma * nb.constraints_of(j) as f64,
         };
         let volume = self.mass / self.rest_density;
         let base = moves.len();

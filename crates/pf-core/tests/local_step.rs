@@ -61,6 +61,7 @@ fn a_local_step_with_proofs_projects_as_one_that_sums_every_density() {
         max_iterations: 10,
         epsilon: 1e-6,
     };
+    damping_scales_the_first_update(&set, &params, &fluid);
     let mut kept = Activity::default();
     let mut active_counts = Vec::new();
     // Small moves, which the proofs follow, and large ones (a tenth of the spacing), after
@@ -81,4 +82,46 @@ fn a_local_step_with_proofs_projects_as_one_that_sums_every_density() {
         active_counts.iter().all(|&a| a > 0 && a < fluid.len()),
         "{active_counts:?}"
     );
+}
+
+/// `damped:1` projects as `neighbor_count`, bit for bit, and a single update under
+/// `damped:gamma` moves every particle gamma times as far (`s_j = gamma n_j`, §2.7).
+fn damping_scales_the_first_update(set: &ConstraintSet, params: &LocalProjection, x: &[Vec3]) {
+    let project = |relaxation, max_iterations| {
+        let p = LocalProjection {
+            relaxation,
+            max_iterations,
+            ..*params
+        };
+        let mut out = Projections::default();
+        set.project(&p, x, &mut Activity::default(), &mut out);
+        out
+    };
+    let full = project(Relaxation::NeighborCount, params.max_iterations);
+    assert_eq!(
+        full,
+        project(Relaxation::Damped(1.0), params.max_iterations)
+    );
+    let (one, damped) = (
+        project(Relaxation::NeighborCount, 1),
+        project(Relaxation::Damped(0.25), 1),
+    );
+    let mut compared = 0;
+    for i in (0..x.len()).filter(|&i| one.active(i)) {
+        assert!(damped.active(i));
+        let count = set.neighbours.fluid().row(i).len();
+        let moves = |p: &Projections| -> Vec<f64> {
+            let mut m = vec![p.own_move(i)];
+            m.extend_from_slice(p.neighbour_moves(i, count));
+            m.iter().flat_map(|v| v.iter().copied()).collect()
+        };
+        for (a, b) in moves(&one).into_iter().zip(moves(&damped)) {
+            assert!(
+                (0.25 * a - b).abs() <= 1e-15 * a.abs().max(1e-30),
+                "{a} {b}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 0);
 }

@@ -241,7 +241,7 @@ pub enum WallsSpec {
 }
 
 /// The local projection's step scale (docs/design.md §2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RelaxationSpec {
     /// `s_j = 1`.
@@ -249,14 +249,17 @@ pub enum RelaxationSpec {
     /// `s_j = n_j` (SPlisHSPlasH).
     #[default]
     NeighborCount,
+    /// `s_j = gamma n_j`, `0 < gamma <= 1` (`{"damped": gamma}`).
+    Damped(f64),
 }
 
 impl RelaxationSpec {
-    /// The name as the scene format spells it.
-    pub fn name(self) -> &'static str {
+    /// The name as the command line spells it: `none`, `neighbor_count`, `damped:GAMMA`.
+    pub fn name(self) -> String {
         match self {
-            RelaxationSpec::None => "none",
-            RelaxationSpec::NeighborCount => "neighbor_count",
+            RelaxationSpec::None => "none".into(),
+            RelaxationSpec::NeighborCount => "neighbor_count".into(),
+            RelaxationSpec::Damped(gamma) => format!("damped:{gamma}"),
         }
     }
 }

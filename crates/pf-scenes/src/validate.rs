@@ -1,7 +1,7 @@
 //! Validation of a parsed scene: every check names the field path it concerns.
 
 use crate::error::SceneError;
-use crate::format::{BoxSpec, Scene};
+use crate::format::{BoxSpec, RelaxationSpec, Scene};
 use crate::generate::lattice_counts;
 
 /// A validation failure: the field path and what is wrong with it.
@@ -111,6 +111,11 @@ pub fn validate(scene: &Scene) -> Result<(), Invalid> {
     }
     non_negative("projection.tolerance", scene.projection.tolerance)?;
     non_negative("projection.epsilon", scene.projection.epsilon)?;
+    if let RelaxationSpec::Damped(gamma) = scene.projection.relaxation
+        && !(gamma > 0.0 && gamma <= 1.0)
+    {
+        return fail("projection.relaxation.damped", "must be in (0, 1]");
+    }
     if scene.projection.max_iterations == 0 {
         return fail("projection.max_iterations", "must be at least 1");
     }

@@ -229,6 +229,7 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
             relaxation: match scene.projection.relaxation {
                 RelaxationSpec::None => Relaxation::None,
                 RelaxationSpec::NeighborCount => Relaxation::NeighborCount,
+                RelaxationSpec::Damped(gamma) => Relaxation::Damped(gamma),
             },
             tolerance: scene.projection.tolerance,
             max_iterations: scene.projection.max_iterations,

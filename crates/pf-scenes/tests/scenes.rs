@@ -166,6 +166,24 @@ fn bad_values_name_their_field() {
 }
 
 #[test]
+fn a_damped_relaxation_is_read_and_a_damping_outside_its_range_named() {
+    use pf_scenes::format::RelaxationSpec;
+    let with = |r: &str| {
+        VALID.replace(
+            "\"name\": \"t\",",
+            &format!("\"name\": \"t\", \"projection\": {{\"relaxation\": {r}}},"),
+        )
+    };
+    let damped = parse(&with(r#"{"damped": 0.5}"#), "test.json").unwrap();
+    assert_eq!(damped.projection.relaxation, RelaxationSpec::Damped(0.5));
+    assert_eq!(damped.projection.relaxation.name(), "damped:0.5");
+    for gamma in ["0", "1.5", "-0.5"] {
+        let e = error_of(&with(&format!(r#"{{"damped": {gamma}}}"#)));
+        assert_eq!(e.field(), Some("projection.relaxation.damped"), "{e}");
+    }
+}
+
+#[test]
 fn the_stop_measure_defaults_to_the_papers_increment_and_names_a_bad_value() {
     use pf_scenes::format::StopMeasureSpec;
     assert_eq!(

@@ -23,7 +23,7 @@ pub struct CompareArgs {
     /// Override every scene's time-step control: `cfl` or `fixed:H` (s).
     #[arg(long, value_parser = parse_time_step)]
     pub time_step: Option<TimeStepSpec>,
-    /// Override every scene's local-projection relaxation (`none` or `neighbor_count`).
+    /// Override every scene's local-projection relaxation (`none`, `neighbor_count`, `damped:GAMMA`).
     #[arg(long, value_parser = parse_relaxation)]
     pub relaxation: Option<RelaxationSpec>,
     /// What the outer stop rule measures: `increment` (the paper's) or `residual` (the plain

@@ -25,7 +25,7 @@ pub struct ConvergenceArgs {
     /// `K_max` of the reference fixed point.
     #[arg(long, default_value_t = 2000, value_parser = at_least_one)]
     pub reference_iterations: usize,
-    /// Override the scene's local-projection relaxation (`none` or `neighbor_count`).
+    /// Override the scene's local-projection relaxation (`none`, `neighbor_count`, `damped:GAMMA`).
     #[arg(long, value_parser = parse_relaxation)]
     pub relaxation: Option<RelaxationSpec>,
     /// Threads, output directory, --force, --resume, --quiet.

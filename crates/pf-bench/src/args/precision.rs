@@ -30,7 +30,7 @@ pub struct PrecisionArgs {
     /// The global systems' formulations, comma-separated (selection, centered).
     #[arg(long, value_delimiter = ',', value_parser = parse_formulation, default_value = "selection")]
     pub formulations: Vec<FormulationSpec>,
-    /// The local projection's relaxations, comma-separated (none, neighbor_count).
+    /// The local projection's relaxations, comma-separated (none, neighbor_count, damped:GAMMA).
     #[arg(long, value_delimiter = ',', value_parser = parse_relaxation,
           default_value = "none,neighbor_count")]
     pub relaxations: Vec<RelaxationSpec>,

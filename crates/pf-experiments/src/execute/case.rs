@@ -14,7 +14,7 @@ use super::gauge_log::GaugeLog;
 use super::measured::{Measure, Meter, certified_fixed_point, certify, precision};
 use super::observed_step::observed_step;
 use super::observer::Observer;
-use super::progress::step_bar;
+use super::progress::RunProgress;
 use super::scene;
 use super::simulate::{Outcome, simulate};
 use super::solver::build_solver;
@@ -158,11 +158,9 @@ fn run_steps(
     observer: &mut dyn Observer,
 ) -> Result<(Vec<StepRow>, Outcome)> {
     let mut csv = StepsCsv::create(&env.dir.join("steps.csv"))?;
-    let bar = step_bar(case.steps, env.quiet);
-    let plain_every =
-        (env.plain_progress && !env.quiet && bar.is_hidden()).then(|| (case.steps / 10).max(1));
-    let mut rows = Vec::with_capacity(case.steps);
     let until = case.until_time_s;
+    let mut progress = RunProgress::new(case.steps, until, env.quiet, env.plain_progress);
+    let mut rows = Vec::new();
     let outcome = simulate(
         stepper,
         solver,
@@ -179,18 +177,12 @@ fn run_steps(
                 row.outer_iterations,
                 100.0 * row.density_error_mean
             );
-            bar.set_message(format!("{}  {line}", case.label));
-            bar.inc(1);
-            if let Some(every) = plain_every
-                && row.step.is_multiple_of(every)
-            {
-                eprintln!("  step {}/{}: {line}", row.step, case.steps);
-            }
+            progress.step(&case.label, row.step, row.time_s, &line);
             rows.push(row);
             Ok(())
         },
     )?;
-    bar.finish_and_clear();
+    progress.finish();
     Ok((rows, outcome))
 }
 

@@ -82,13 +82,19 @@ pub fn parse_time_step(text: &str) -> Result<TimeStepSpec, String> {
     }
 }
 
-/// Parses a relaxation name as the scene format spells it.
+/// Parses a relaxation: `none`, `neighbor_count` or `damped:GAMMA` (0 < GAMMA <= 1).
 pub fn parse_relaxation(text: &str) -> Result<RelaxationSpec, String> {
-    match text {
-        "none" => Ok(RelaxationSpec::None),
-        "neighbor_count" => Ok(RelaxationSpec::NeighborCount),
+    match text.split_once(':') {
+        None if text == "none" => Ok(RelaxationSpec::None),
+        None if text == "neighbor_count" => Ok(RelaxationSpec::NeighborCount),
+        Some(("damped", g)) => match g.parse::<f64>() {
+            Ok(gamma) if gamma > 0.0 && gamma <= 1.0 => Ok(RelaxationSpec::Damped(gamma)),
+            _ => Err(format!(
+                "'{text}': the damping of damped:GAMMA must be a number in (0, 1]"
+            )),
+        },
         _ => Err(format!(
-            "'{text}' is not a relaxation; use none or neighbor_count"
+            "'{text}' is not a relaxation; use none, neighbor_count or damped:GAMMA"
         )),
     }
 }
@@ -251,6 +257,24 @@ mod tests {
         assert!(parse_taus("1e-3,0").is_err());
         assert!(parse_taus("x").is_err());
         assert!(parse_taus("nan").is_err());
+    }
+
+    #[test]
+    fn relaxations_are_named_or_damped_in_range() {
+        assert_eq!(parse_relaxation("none"), Ok(RelaxationSpec::None));
+        assert_eq!(
+            parse_relaxation("damped:0.5"),
+            Ok(RelaxationSpec::Damped(0.5))
+        );
+        for bad in [
+            "damped:0",
+            "damped:1.5",
+            "damped:x",
+            "damped",
+            "neighbour_count",
+        ] {
+            assert!(parse_relaxation(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -142,7 +142,7 @@ fn problems(args: &PrecisionOptions) -> Result<Vec<PlannedProblem>> {
                             state_file: dir.join(&state.file).display().to_string(),
                             fluid_particles: state.fluid_particles,
                             formulation: f.name().into(),
-                            relaxation: r.name().into(),
+                            relaxation: r.name(),
                             fixed_point: None,
                             contraction: None,
                         },

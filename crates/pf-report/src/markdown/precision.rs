@@ -149,14 +149,18 @@ fn problems(r: &PrecisionReport, s: &mut String) {
             .count();
         (yes, all.len())
     };
-    for relaxation in ["none", "neighbor_count"] {
-        let (yes, all) = of(relaxation);
-        if all > 0 {
-            let _ = writeln!(
-                s,
-                "\nRelaxation `{relaxation}`: a certified fixed point on {yes} of {all} problems."
-            );
+    let mut relaxations: Vec<&str> = Vec::new();
+    for p in &r.problems {
+        if !relaxations.contains(&p.relaxation.as_str()) {
+            relaxations.push(&p.relaxation);
         }
+    }
+    for relaxation in relaxations {
+        let (yes, all) = of(relaxation);
+        let _ = writeln!(
+            s,
+            "\nRelaxation `{relaxation}`: a certified fixed point on {yes} of {all} problems."
+        );
     }
     s.push('\n');
 }
