@@ -1,6 +1,7 @@
 //! Work-precision charts, built from the report alone: accuracy against cost per problem
-//! (log-log, every solver, the trials' spread as horizontal bars), and the performance and
-//! data profiles of each formulation and cost measure.
+//! (log-log, every solver, the trials' spread as horizontal bars; the density error against
+//! the headline cost, the distance to X* against each cost), and the performance and data
+//! profiles of each formulation and cost measure.
 
 use super::super::chart::{Body, Chart, Series};
 use pf_schema::{
@@ -33,12 +34,14 @@ fn series(
     s
 }
 
-/// The work-precision chart of one problem and one accuracy.
+/// The work-precision chart of one problem and one accuracy against cost `measure` (the
+/// headline cost's chart is `STEM-PROBLEM`, the others' `STEM_COST-PROBLEM`).
 fn problem_chart(
     r: &PrecisionReport,
     problem: &Problem,
     (stem, y_label): (&str, &str),
     accuracy: fn(&PrecisionPoint) -> Option<f64>,
+    measure: CostMeasure,
 ) -> Chart {
     let mut solvers: Vec<&str> = Vec::new();
     for c in r.curves.iter().filter(|c| c.problem == problem.id) {
@@ -46,7 +49,6 @@ fn problem_chart(
             solvers.push(&c.solver);
         }
     }
-    let measure = r.headline_cost;
     let series = solvers
         .iter()
         .filter_map(|s| {
@@ -58,6 +60,10 @@ fn problem_chart(
             (!trials.is_empty()).then(|| series(&trials, measure, accuracy))
         })
         .collect();
+    let stem = match measure == r.headline_cost {
+        true => stem.to_string(),
+        false => format!("{stem}_{measure:?}").to_lowercase(),
+    };
     Chart {
         stem: format!("{stem}-{}", pf_schema::path_safe(&problem.id)),
         title: format!(
@@ -84,13 +90,23 @@ pub fn precision_charts(r: &PrecisionReport) -> Vec<Chart> {
     let mut charts = Vec::new();
     for p in &r.problems {
         let density = ("precision_density", "mean density error (fraction of rho0)");
-        charts.push(problem_chart(r, p, density, |q| Some(q.density_mean)));
+        let headline = r.headline_cost;
+        charts.push(problem_chart(
+            r,
+            p,
+            density,
+            |q| Some(q.density_mean),
+            headline,
+        ));
         if p.fixed_point.as_ref().is_some_and(|f| f.certified) {
             let distance = (
                 "precision_distance",
                 "RMS distance to the fixed point X* (d)",
             );
-            charts.push(problem_chart(r, p, distance, |q| q.distance_rms_d));
+            let others = CostMeasure::ALL.into_iter().filter(|&m| m != headline);
+            for measure in std::iter::once(headline).chain(others) {
+                charts.push(problem_chart(r, p, distance, |q| q.distance_rms_d, measure));
+            }
         }
     }
     for prof in &r.profiles {
