@@ -126,14 +126,15 @@ fn files_html(files: &[String]) -> String {
     format!("<section id=\"files\"><h2>Files</h2>\n<ul>\n{items}</ul></section>\n")
 }
 
-/// The whole page.
+/// The whole page: the report (its findings first), its plots, how it was made, its
+/// pictures and files.
 pub(crate) fn page_html(page: &Page) -> String {
     let title = escape(&page.title);
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>pfbench: {title}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{title}</h1>\n{}<section id=\"report\">\n{}</section>\n{}{}{}</body>\n</html>\n",
-        page.metadata.map(metadata_html).unwrap_or_default(),
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>pfbench: {title}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{title}</h1>\n<section id=\"report\">\n{}</section>\n{}{}{}{}</body>\n</html>\n",
         markdown_html(&page.markdown),
         plots_html(&page.plots),
+        page.metadata.map(metadata_html).unwrap_or_default(),
         pictures_html(&page.pictures),
         files_html(&page.files),
     )

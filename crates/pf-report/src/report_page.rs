@@ -113,6 +113,19 @@ fn notes_page(dir: &Path) -> Result<Page<'static>> {
     })
 }
 
+/// The page's Markdown: the directory's findings page (its README.md), if it has one, then
+/// the report's own Markdown.
+fn with_findings(dir: &Path, report: String) -> Result<String> {
+    let findings = dir.join(README);
+    if !findings.is_file() {
+        return Ok(report);
+    }
+    Ok(format!(
+        "{}\n\n---\n\n{report}",
+        read_text(&findings)?.trim_end()
+    ))
+}
+
 /// What [`write_report_page`] wrote.
 pub struct PageWritten {
     /// The page.
@@ -124,7 +137,8 @@ pub struct PageWritten {
 }
 
 /// Writes `dir/index.html` from `content`, the report in `dir` (none: from its README.md),
-/// with the report's Markdown file and charts redrawn.
+/// with the report's Markdown file and charts redrawn; a report's page opens with the
+/// directory's findings page (README.md) where there is one.
 pub fn write_report_page(dir: &Path, content: Option<ReportContent>) -> Result<PageWritten> {
     let path = dir.join(INDEX_HTML);
     let Some(content) = content else {
@@ -149,7 +163,7 @@ pub fn write_report_page(dir: &Path, content: Option<ReportContent>) -> Result<P
     let page = Page {
         title: format!("{}: {}", content.experiment, dir.display()),
         metadata: Some(&content.metadata),
-        markdown: content.markdown,
+        markdown: with_findings(dir, content.markdown)?,
         plots: plots(dir, &content.charts)?,
         pictures: Vec::new(),
         files: data_files(dir)?,

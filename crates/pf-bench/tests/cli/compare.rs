@@ -278,6 +278,22 @@ fn assert_report_pages(out: &Path, parent: &Path) {
     }
     assert!(!html.contains("<script"));
 
+    // With a findings page beside the report, the page opens with it.
+    let findings = "# What it shows\n\nThe findings of this comparison, first.\n";
+    std::fs::write(out.join("README.md"), findings).unwrap();
+    let o = pfbench(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let (shown, table) = (
+        html.find("The findings of this comparison, first."),
+        html.find("<tr>"),
+    );
+    assert!(
+        shown.is_some_and(|f| table.is_some_and(|t| f < t)),
+        "{html}"
+    );
+    std::fs::remove_file(out.join("README.md")).unwrap();
+
     let o = pfbench(&["report", parent.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let index = std::fs::read_to_string(parent.join("index.html")).unwrap();
