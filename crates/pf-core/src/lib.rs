@@ -6,6 +6,7 @@
 
 pub mod activity;
 pub mod constraint;
+pub mod cpu_time;
 pub mod density;
 pub mod diagonal;
 pub mod gauge;
@@ -32,7 +33,7 @@ pub type Vec3 = nalgebra::Vector3<f64>;
 pub use constraint::{LocalProjection, Relaxation};
 pub use diagonal::DiagonalSolve;
 pub use kernel::CubicSpline;
-pub use metrics::{StepRecord, StepStatus};
+pub use metrics::{StageCpu, StepRecord, StepStatus};
 pub use neighbours::{Csr, Neighbours};
 pub use parallel::{deterministic_sum, max_and_finite};
 pub use particles::{Aabb, Boundary, Fluid, Region};

@@ -4,6 +4,7 @@
 use std::time::{Duration, Instant};
 
 use crate::WorkCount;
+use crate::cpu_time::process_cpu_time;
 
 /// How a time step ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,6 +19,28 @@ pub enum StepStatus {
     Diverged,
     /// The observer of [`crate::Stepper::step_observed`] ended the iterations.
     Stopped,
+}
+
+/// The process's CPU time (user + system of every thread, ms) in each part of a step, read
+/// around the same stages as the wall times: idle worker threads waiting for work count
+/// while they spin, not while they sleep (docs/design.md §5.13).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageCpu {
+    /// The neighbour search.
+    pub neighbour_ms: f64,
+    /// The local steps.
+    pub local_ms: f64,
+    /// The global steps, the backend's preparation included.
+    pub global_ms: f64,
+    /// Everything else.
+    pub other_ms: f64,
+}
+
+impl StageCpu {
+    /// The whole step.
+    pub fn total_ms(&self) -> f64 {
+        self.neighbour_ms + self.local_ms + self.global_ms + self.other_ms
+    }
 }
 
 /// Everything measured in one time step.
@@ -42,6 +65,8 @@ pub struct StepRecord {
     /// Wall time of everything else: inertial target, acceleration, stop test, velocity
     /// update, density error, reordering (ms).
     pub other_ms: f64,
+    /// The process's CPU time (every thread, user + system) in the same four parts.
+    pub cpu: StageCpu,
     /// Outer (local/global) iterations.
     pub outer_iterations: usize,
     /// Inner iterations of the global solver, summed over the outer iterations.
@@ -100,23 +125,32 @@ impl StepRecord {
     }
 }
 
-/// Accumulates the wall time of one stage over many calls.
+/// Accumulates the wall time and the process's CPU time of one stage over many calls.
 #[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct StageTimer(Duration);
+pub(crate) struct StageTimer {
+    wall: Duration,
+    cpu: Duration,
+}
 
 impl StageTimer {
-    /// Runs `f`, adding its wall time to this stage.
+    /// Runs `f`, adding its wall time and CPU time to this stage.
     #[inline]
     pub(crate) fn time<T>(&mut self, f: impl FnOnce() -> T) -> T {
-        let start = Instant::now();
+        let (start, cpu) = (Instant::now(), process_cpu_time());
         let out = f();
-        self.0 += start.elapsed();
+        self.wall += start.elapsed();
+        self.cpu += process_cpu_time().saturating_sub(cpu);
         out
     }
 
-    /// The accumulated time in milliseconds.
+    /// The accumulated wall time in milliseconds.
     pub(crate) fn ms(&self) -> f64 {
-        self.0.as_secs_f64() * 1e3
+        self.wall.as_secs_f64() * 1e3
+    }
+
+    /// The accumulated CPU time of the process (every thread) in milliseconds.
+    pub(crate) fn cpu_ms(&self) -> f64 {
+        self.cpu.as_secs_f64() * 1e3
     }
 }
 

@@ -9,14 +9,13 @@
 
 use std::ops::ControlFlow;
 use std::sync::Arc;
-use std::time::Instant;
 
 use rayon::prelude::*;
 
 use crate::activity::Activity;
 use crate::constraint::{ConstraintSet, Projections};
 use crate::density::{boundary_psi, densities};
-use crate::metrics::{StageTimer, StepRecord, StepStatus};
+use crate::metrics::{StageCpu, StageTimer, StepRecord, StepStatus};
 use crate::neighbours::{NeighbourSearch, Neighbours};
 use crate::observe::{Observed, StepView};
 use crate::parallel::{deterministic_sum, max_and_finite};
@@ -407,7 +406,7 @@ impl Stepper {
         solver: &mut Solver,
         timers: &mut StageTimers,
         observe: &mut dyn FnMut(&Observed) -> ControlFlow<()>,
-    ) -> ((PrepareStats, f64), Result<OuterOutcome, SolveError>) {
+    ) -> ((PrepareStats, StageTimer), Result<OuterOutcome, SolveError>) {
         let Self {
             scheme,
             kernel,
@@ -438,7 +437,7 @@ impl Stepper {
             Ok(p) => p,
             Err(e) => {
                 work.system = system.into_buffers();
-                return ((PrepareStats::default(), 0.0), Err(e));
+                return ((PrepareStats::default(), StageTimer::default()), Err(e));
             }
         };
         if let Some(acc) = solver.accelerator_mut() {
@@ -464,12 +463,12 @@ impl Stepper {
         (prepared, outcome)
     }
 
-    /// The step's record from its parts (`prepared`: the backend's report and time in ms).
+    /// The step's record from its parts (`prepared`: the backend's report and its time).
     fn record(
         &self,
         h: f64,
         timers: &StageTimers,
-        (prepared, prepare_ms): (PrepareStats, f64),
+        (prepared, prepare): (PrepareStats, StageTimer),
         outcome: OuterOutcome,
         rho: Option<f64>,
         end: EndOfStep,
@@ -480,8 +479,14 @@ impl Stepper {
             h,
             neighbour_ms: timers.neighbour.ms(),
             local_ms: timers.local.ms(),
-            global_ms: timers.global.ms() + prepare_ms,
-            prepare_ms,
+            global_ms: timers.global.ms() + prepare.ms(),
+            prepare_ms: prepare.ms(),
+            cpu: StageCpu {
+                neighbour_ms: timers.neighbour.cpu_ms(),
+                local_ms: timers.local.cpu_ms(),
+                global_ms: timers.global.cpu_ms() + prepare.cpu_ms(),
+                other_ms: timers.other.cpu_ms(),
+            },
             factor_entries: prepared.factor_entries,
             other_ms: timers.other.ms(),
             outer_iterations: outcome.outer,
@@ -697,14 +702,14 @@ impl Stepper {
     }
 }
 
-/// The backend's once-per-step preparation, timed on its own (ms; part of the global time).
+/// The backend's once-per-step preparation, timed on its own (part of the global time).
 fn prepare_backend(
     backend: &mut dyn GlobalSolver,
     context: &PrepareContext<'_>,
-) -> Result<(PrepareStats, f64), SolveError> {
-    let start = Instant::now();
-    let prepared = backend.prepare(context)?;
-    Ok((prepared, start.elapsed().as_secs_f64() * 1e3))
+) -> Result<(PrepareStats, StageTimer), SolveError> {
+    let mut timer = StageTimer::default();
+    let prepared = timer.time(|| backend.prepare(context))?;
+    Ok((prepared, timer))
 }
 
 /// The outer local/global iterations of one step (Algorithm 1, line 3) on its fixed system,

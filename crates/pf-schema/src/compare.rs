@@ -97,6 +97,10 @@ impl ReferenceConvergence {
 pub struct Timing {
     /// Mean ms per step (after warm-up) of each trial, and their spread.
     pub mean_ms_per_step: Spread,
+    /// Each trial's mean CPU time of the process per step (ms, every thread), and their
+    /// spread (none in reports whose cases did not record it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_ms_per_step: Option<Spread>,
     /// The machines its trials ran on, `host (CPU model)`, sorted, each once (empty in
     /// reports written before they were recorded: one machine).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -38,6 +38,18 @@ pub struct RunFigures {
     /// Mean of the rest per step after warm-up (ms).
     #[serde(with = "real")]
     pub mean_other_ms: f64,
+    /// Mean CPU time of the process per step after warm-up (ms; NaN when not recorded).
+    #[serde(default = "unknown", with = "real")]
+    pub mean_cpu_ms_per_step: f64,
+    /// Mean CPU time of the neighbour search per step after warm-up (ms).
+    #[serde(default = "unknown", with = "real")]
+    pub mean_neighbour_cpu_ms: f64,
+    /// Mean CPU time of the local steps per step after warm-up (ms).
+    #[serde(default = "unknown", with = "real")]
+    pub mean_local_cpu_ms: f64,
+    /// Mean CPU time of the global steps per step after warm-up (ms).
+    #[serde(default = "unknown", with = "real")]
+    pub mean_global_cpu_ms: f64,
     /// Mean outer iterations per step (all steps).
     #[serde(with = "real")]
     pub outer_iterations_per_step: f64,
@@ -148,6 +160,10 @@ impl RunFigures {
             mean_local_ms: mean(timed.iter().map(|r| r.local_ms)),
             mean_global_ms: mean(timed.iter().map(|r| r.global_ms)),
             mean_other_ms: mean(timed.iter().map(|r| r.other_ms)),
+            mean_cpu_ms_per_step: mean(timed.iter().map(|r| r.cpu_ms)),
+            mean_neighbour_cpu_ms: mean(timed.iter().map(|r| r.neighbour_cpu_ms)),
+            mean_local_cpu_ms: mean(timed.iter().map(|r| r.local_cpu_ms)),
+            mean_global_cpu_ms: mean(timed.iter().map(|r| r.global_cpu_ms)),
             outer_iterations_per_step: mean(rows.iter().map(|r| r.outer_iterations as f64)),
             inner_iterations_per_step: mean(rows.iter().map(|r| r.inner_iterations as f64)),
             steps_at_max_iterations: rows

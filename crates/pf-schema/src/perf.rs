@@ -27,6 +27,14 @@ pub struct PerfRow {
     /// Median wall time per step (ms).
     #[serde(with = "real")]
     pub median_ms_per_step: f64,
+    /// The process's CPU time per step, every thread, user + system (ms; none in reports
+    /// whose cases did not record it).
+    #[serde(
+        default,
+        with = "real::option",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub cpu_ms_per_step: Option<f64>,
     /// Local + global steps per step (ms; SPlisHSPlasH's `solvePDConstraints`).
     #[serde(with = "real")]
     pub local_global_ms: f64,

@@ -70,6 +70,22 @@ pub struct StepRow {
     pub speed_capped: usize,
     /// Stored entries of the backend's factorisation (0 for none).
     pub factor_entries: usize,
+    /// The process's CPU time in the step, every thread (ms; NaN in steps.csv files written
+    /// before it was recorded, as for the four parts below).
+    #[serde(default = "unknown")]
+    pub cpu_ms: f64,
+    /// CPU time of the neighbour search (ms).
+    #[serde(default = "unknown")]
+    pub neighbour_cpu_ms: f64,
+    /// CPU time of the local steps (ms).
+    #[serde(default = "unknown")]
+    pub local_cpu_ms: f64,
+    /// CPU time of the global steps (ms).
+    #[serde(default = "unknown")]
+    pub global_cpu_ms: f64,
+    /// CPU time of everything else (ms).
+    #[serde(default = "unknown")]
+    pub other_cpu_ms: f64,
 }
 
 fn unknown() -> f64 {
@@ -106,6 +122,11 @@ impl StepRow {
             bounded_corrections: r.bounded_corrections,
             speed_capped: r.speed_capped,
             factor_entries: r.factor_entries,
+            cpu_ms: r.cpu.total_ms(),
+            neighbour_cpu_ms: r.cpu.neighbour_ms,
+            local_cpu_ms: r.cpu.local_ms,
+            global_cpu_ms: r.cpu.global_ms,
+            other_cpu_ms: r.cpu.other_ms,
         }
     }
 

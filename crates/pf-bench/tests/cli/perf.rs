@@ -47,6 +47,16 @@ fn perf_measures_each_scene_and_thread_count_in_its_own_process() {
         }
         assert!(row["peak_rss_mib"].as_f64().unwrap() > 0.0);
         assert!(row["ms_per_extra_pass"].is_number());
+        // The process's CPU time per step: some, and no more than its threads (the pool's
+        // and the main thread) could have used in the step's wall time.
+        let (cpu, wall) = (
+            row["cpu_ms_per_step"].as_f64().unwrap(),
+            row["mean_ms_per_step"].as_f64().unwrap(),
+        );
+        assert!(
+            cpu > 0.0 && cpu <= (threads + 1) as f64 * wall * 1.05,
+            "{row}"
+        );
         let trials = row["mean_ms_per_step_spread"]["values"].as_array().unwrap();
         assert_eq!(trials.len(), 2, "{row}");
     }

@@ -43,6 +43,19 @@ fn run_writes_steps_csv_and_summary_that_agree() {
         .sum::<f64>()
         / 4.0;
     assert!((figures["outer_iterations_per_step"].as_f64().unwrap() - outer).abs() < 1e-12);
+    // Each step's CPU time is its four parts' sum, and positive.
+    let num = |r: &csv::StringRecord, name: &str| r[col(name)].parse::<f64>().unwrap();
+    for r in &rows {
+        let parts: f64 = ["neighbour", "local", "global", "other"]
+            .iter()
+            .map(|p| num(r, &format!("{p}_cpu_ms")))
+            .sum();
+        let cpu = num(r, "cpu_ms");
+        assert!(
+            cpu > 0.0 && (cpu - parts).abs() <= 1e-9 * cpu,
+            "{cpu} {parts}"
+        );
+    }
     let last_time: f64 = rows[3][col("time_s")].parse().unwrap();
     assert!((figures["simulated_time_s"].as_f64().unwrap() - last_time).abs() < 1e-9);
 }

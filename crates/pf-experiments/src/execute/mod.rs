@@ -3,7 +3,6 @@
 
 pub(crate) mod bank_log;
 pub(crate) mod case;
-pub(crate) mod cpu_time;
 pub(crate) mod gauge_log;
 pub(crate) mod groups;
 pub(crate) mod interrupt;

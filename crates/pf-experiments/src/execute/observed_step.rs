@@ -8,7 +8,7 @@ use crate::error::Result;
 use pf_core::observe::Observed;
 use pf_core::{Solver, StepRecord, Stepper, StopRule};
 
-use super::cpu_time::process_cpu_time;
+use pf_core::cpu_time::process_cpu_time;
 
 /// The cost of a step so far, the time spent observing it left out.
 #[derive(Clone, Copy, Debug)]

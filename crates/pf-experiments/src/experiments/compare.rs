@@ -16,7 +16,7 @@ use super::defaults::reference_solver;
 use super::diff::{Keyed, Sides, match_rows};
 use super::options::{BoundOptions, OutputOptions, Repeats, Taus, split_specs};
 use super::phases::phases;
-use super::stats::{machines, spread_of, steal_max};
+use super::stats::timing_of;
 use crate::error::{ExperimentError, Result, bail};
 use crate::execute::case::FINAL_POSITIONS;
 use crate::execute::runner::{Results, case_dir};
@@ -35,7 +35,7 @@ use pf_schema::read_positions;
 use pf_schema::read_steps;
 use pf_schema::write_csv;
 use pf_schema::{
-    BlowUp, Bounds, CompareReport, ReferenceConvergence, RunResult, SceneResult, StepSeries, Timing,
+    BlowUp, Bounds, CompareReport, ReferenceConvergence, RunResult, SceneResult, StepSeries,
 };
 use pf_schema::{Case, Plan, SceneOverrides, SceneSource, Stop, Task};
 use pf_schema::{DiffReport, DiffSide};
@@ -425,15 +425,8 @@ fn collect_scene(
             any.get_or_insert(first);
             let (run, _) = read(id, first)?;
             let mut result = judge(run, against.as_ref(), first, bounds);
-            let means: Vec<f64> = trials
-                .iter()
-                .map(|(_, t)| t.figures.mean_ms_per_step)
-                .collect();
-            result.timing = Some(Timing {
-                mean_ms_per_step: spread_of(&means),
-                machines: machines(trials.iter().map(|(_, t)| *t)),
-                steal_max: steal_max(trials.iter().map(|(_, t)| *t)),
-            });
+            let summaries: Vec<&CaseSummary> = trials.iter().map(|(_, t)| *t).collect();
+            result.timing = Some(timing_of(&summaries));
             runs.push(result);
         }
     }

@@ -289,6 +289,8 @@ fn row_of(
         passes: args.passes,
         mean_ms_per_step: median_of(base, |f| f.mean_ms_per_step),
         median_ms_per_step: median_of(base, |f| f.median_ms_per_step),
+        cpu_ms_per_step: Some(median_of(base, |f| f.mean_cpu_ms_per_step))
+            .filter(|c| c.is_finite()),
         local_global_ms,
         neighbour_ms: median_of(base, |f| f.mean_neighbour_ms),
         other_ms: median_of(base, |f| f.mean_other_ms),

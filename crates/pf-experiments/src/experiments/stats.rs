@@ -6,6 +6,7 @@ use pf_core::random::Sequence;
 
 use pf_schema::CaseSummary;
 use pf_schema::Spread;
+use pf_schema::Timing;
 use pf_schema::distinct;
 use pf_schema::median;
 
@@ -64,6 +65,22 @@ pub(crate) fn machines<'a>(summaries: impl Iterator<Item = &'a CaseSummary>) -> 
         .collect();
     let once = distinct(labels.iter().map(String::as_str));
     once.into_iter().map(str::to_owned).collect()
+}
+
+/// The timing of a configuration from the summaries of its trials: each trial's mean wall
+/// and CPU ms per step with their spreads, the machines, the largest steal.
+pub(crate) fn timing_of(trials: &[&CaseSummary]) -> Timing {
+    let wall: Vec<f64> = trials.iter().map(|t| t.figures.mean_ms_per_step).collect();
+    let cpu: Vec<f64> = trials
+        .iter()
+        .map(|t| t.figures.mean_cpu_ms_per_step)
+        .collect();
+    Timing {
+        mean_ms_per_step: spread_of(&wall),
+        cpu_ms_per_step: cpu.iter().all(|c| c.is_finite()).then(|| spread_of(&cpu)),
+        machines: machines(trials.iter().copied()),
+        steal_max: steal_max(trials.iter().copied()),
+    }
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use pf_scenes::format::StopMeasureSpec;
 use super::diff::{Keyed, Sides, match_rows, timing};
 use super::options::{Grid, OutputOptions, parse_grid};
 use super::rho::{argmin, with_param, with_rho_text};
-use super::stats::{machines, spread_of, steal_max};
+use super::stats::{machines, timing_of};
 use crate::error::{ExperimentError, Result, bail};
 use crate::execute::runner::Results;
 use crate::execute::scene;
@@ -23,7 +23,6 @@ use pf_schema::CaseSummary;
 use pf_schema::Metadata;
 use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::Timing;
 use pf_schema::write_csv;
 use pf_schema::{Case, Plan, SceneOverrides, SceneSource};
 use pf_schema::{DiffReport, DiffSide};
@@ -58,18 +57,13 @@ pub struct SweepOptions {
 /// mean ms per step).
 pub(crate) fn point(value: f64, trials: &[&CaseSummary]) -> SweepPoint {
     let s = trials[0];
-    let means: Vec<f64> = trials.iter().map(|t| t.figures.mean_ms_per_step).collect();
     SweepPoint {
         value,
         spec: s.case.as_ref().map_or(String::new(), |c| c.solver.clone()),
         status: s.status,
         message: s.message.clone(),
         figures: s.figures.clone(),
-        timing: Some(Timing {
-            mean_ms_per_step: spread_of(&means),
-            machines: machines(trials.iter().copied()),
-            steal_max: steal_max(trials.iter().copied()),
-        }),
+        timing: Some(timing_of(trials)),
     }
 }
 

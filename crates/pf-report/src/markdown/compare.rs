@@ -87,9 +87,14 @@ fn details_row(s: &mut String, scene: &str, run: &RunResult, role: &str) {
         }
         None => "-".into(),
     };
+    let cpu = run
+        .timing
+        .as_ref()
+        .and_then(|t| t.cpu_ms_per_step.as_ref())
+        .map_or("-".into(), |c| format!("{:.1}", c.median));
     let _ = writeln!(
         s,
-        "| {scene} | {}{role} | {:e} | {:.1} | {spread} | {:.1} | {} | {:.2} | {:.2} | {} | {:.1} | {:.3}% | {:.3}% | {:.3}% | {deviation} | {artifacts} |",
+        "| {scene} | {}{role} | {:e} | {:.1} | {spread} | {cpu} | {:.1} | {} | {:.2} | {:.2} | {} | {:.1} | {:.3}% | {:.3}% | {:.3}% | {deviation} | {artifacts} |",
         run.solver.spec,
         run.tau,
         run.ms_per_step(),
@@ -279,11 +284,11 @@ pub fn table_markdown(report: &CompareReport) -> String {
     }
     let _ = writeln!(
         s,
-        "| scene | solver | tau | ms/step (median of trials) | range (95% interval) | median step (ms, first trial) | steps | wall s per simulated s (first trial) | outer it./step | steps at K_max | inner it./step | density error mean | p99 (mean over steps) | max | final deviation mean / max (d) | artifacts |"
+        "| scene | solver | tau | ms/step (median of trials) | range (95% interval) | CPU ms/step (median of trials) | median step (ms, first trial) | steps | wall s per simulated s (first trial) | outer it./step | steps at K_max | inner it./step | density error mean | p99 (mean over steps) | max | final deviation mean / max (d) | artifacts |"
     );
     let _ = writeln!(
         s,
-        "|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     for scene in &report.scenes {
         if let Some(reference) = &scene.reference {

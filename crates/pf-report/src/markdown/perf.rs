@@ -27,17 +27,17 @@ pub fn perf_markdown(report: &PerfReport) -> String {
     );
     let _ = writeln!(
         s,
-        "| scene | fluid | boundary | threads | ms/step (mean) | range over trials | median | local+global | neighbour search | other | ms per extra pass | ns per particle per pass | peak RSS MiB | bytes per fluid particle | speed-up vs 1 thread |"
+        "| scene | fluid | boundary | threads | ms/step (mean) | range over trials | median | CPU ms/step | steal | local+global | neighbour search | other | ms per extra pass | ns per particle per pass | peak RSS MiB | bytes per fluid particle | speed-up vs 1 thread |"
     );
     let _ = writeln!(
         s,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let opt = |v: Option<f64>, digits: usize| fixed(v, digits, "-");
     for r in &report.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.2} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {:.2} | {} | {:.2} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {} |",
             r.scene,
             r.fluid_particles,
             r.boundary_particles,
@@ -47,6 +47,9 @@ pub fn perf_markdown(report: &PerfReport) -> String {
                 .as_ref()
                 .map_or("-".into(), |t| format!("{:.2}-{:.2}", t.min, t.max)),
             r.median_ms_per_step,
+            opt(r.cpu_ms_per_step, 2),
+            r.steal_max
+                .map_or("-".into(), |x| format!("{:.0}%", 100.0 * x)),
             r.local_global_ms,
             r.neighbour_ms,
             r.other_ms,

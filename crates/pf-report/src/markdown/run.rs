@@ -26,6 +26,16 @@ pub fn run_text(s: &CaseSummary, dir: &Path) -> String {
         "  split (mean ms): neighbour search {:.2}, local {:.2}, global {:.2}, other {:.2}",
         f.mean_neighbour_ms, f.mean_local_ms, f.mean_global_ms, f.mean_other_ms
     );
+    if f.mean_cpu_ms_per_step.is_finite() {
+        let _ = writeln!(
+            t,
+            "  CPU time of the process (mean ms per step, every thread): {:.2}; neighbour search {:.2}, local {:.2}, global {:.2}",
+            f.mean_cpu_ms_per_step,
+            f.mean_neighbour_cpu_ms,
+            f.mean_local_cpu_ms,
+            f.mean_global_cpu_ms
+        );
+    }
     let _ = writeln!(
         t,
         "  outer iterations per step {:.2} ({} steps at K_max), inner {:.2}",

@@ -1,11 +1,11 @@
 //! The process's CPU time (user + system of every thread), the cost that steal from other
-//! guests does not inflate (docs/design.md §5.13).
+//! guests does not inflate (docs/design.md §5.13), read around every timed stage of a step.
 
 use std::time::Duration;
 
 /// The CPU time the process has used so far (`CLOCK_PROCESS_CPUTIME_ID`); zero where the
 /// clock cannot be read.
-pub(crate) fn process_cpu_time() -> Duration {
+pub fn process_cpu_time() -> Duration {
     let mut t = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,
