@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::figures::RunFigures;
+use super::machine_peaks::MachinePeaks;
 use super::metadata::{MachineState, Metadata};
 use super::plan::Case;
 use super::precision::{BankState, PrecisionPoint};
@@ -105,6 +106,11 @@ pub enum TaskOutput {
         certified: bool,
         /// Why the step ended early (a solver failure), if it did.
         message: Option<String>,
+    },
+    /// A timed run, then this machine's limits at its thread count.
+    Perf {
+        /// The memory bandwidth and floating-point throughput measured after the steps.
+        peaks: MachinePeaks,
     },
 }
 

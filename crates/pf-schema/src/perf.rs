@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::machine_peaks::MachinePeaks;
+
 use super::metadata::Metadata;
 use super::real;
 use super::spread::Spread;
@@ -113,6 +115,10 @@ pub struct PerfReport {
     pub repeat: usize,
     /// One row per scene and thread count.
     pub rows: Vec<PerfRow>,
+    /// This machine's limits per thread count, measured in the cases' processes (none in
+    /// reports written before they were measured).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub machine_limits: Vec<MachinePeaks>,
     /// Cases without figures.
     pub failures: Vec<PerfFailure>,
     /// Where and how (threads: the largest count used).

@@ -118,6 +118,10 @@ pub enum Task {
         #[serde(with = "real")]
         distance_target_d: f64,
     },
+    /// `steps` steps, timed (as `Simulate`), then this machine's memory bandwidth and
+    /// floating-point throughput at the case's thread count (docs/design.md §5.14), measured
+    /// after the peak memory is read.
+    Perf,
 }
 
 /// A water-height gauge of a case: a name and a vertical line at `(x, z)` (docs/design.md

@@ -61,6 +61,25 @@ fn perf_measures_each_scene_and_thread_count_in_its_own_process() {
         assert_eq!(trials.len(), 2, "{row}");
     }
     assert_eq!(rows[0]["speedup_vs_1_thread"], 1.0);
+    // The machine's limits, one entry per thread count, each measured after a case's steps.
+    let limits = report["machine_limits"].as_array().unwrap();
+    assert_eq!(limits.len(), 2, "{limits:?}");
+    for (limit, threads) in limits.iter().zip([1, 2]) {
+        assert_eq!(limit["threads"], threads);
+        for figure in [
+            "triad_gbs_1",
+            "triad_gbs",
+            "portable_gflops_1",
+            "portable_gflops",
+        ] {
+            assert!(limit[figure].as_f64().unwrap() > 0.0, "{limit}");
+        }
+        assert_eq!(limit["triad_array_bytes"], 64 << 20);
+    }
+    let case = json(&out.join("cases/hydrostatic_column-2t-2p-r0/summary.json"));
+    assert_eq!(case["output"]["peaks"]["threads"], 2, "{case}");
+    // Measured after the peak memory was read: the triad's 192 MiB are not in it.
+    assert!(case["peak_rss_mib"].as_f64().unwrap() < 100.0, "{case}");
     let md = std::fs::read_to_string(out.join("perf.md")).unwrap();
     assert!(md.contains("| hydrostatic_column | 304 |"), "{md}");
     // Each row's largest stolen share over its cases, and the largest of all in perf.md.

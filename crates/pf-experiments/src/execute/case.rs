@@ -11,6 +11,7 @@ use pf_scenes::World;
 
 use super::bank_log::BankLog;
 use super::gauge_log::GaugeLog;
+use super::machine_peaks;
 use super::measured::{Measure, Meter, certified_fixed_point, certify, precision};
 use super::observed_step::observed_step;
 use super::observer::Observer;
@@ -142,7 +143,11 @@ pub(crate) fn execute(case: &Case, env: &Env, observer: &mut dyn Observer) -> Re
         (_, RunStatus::Completed) => finish_task(case, env, &mut start.stepper, &mut solver)?,
         _ => TaskOutput::Simulate,
     };
-    let summary = summary(case, env, &start, info, &rows, outcome, output);
+    let mut summary = summary(case, env, &start, info, &rows, outcome, output);
+    if matches!(case.task, Task::Perf) && summary.status == RunStatus::Completed {
+        let peaks = machine_peaks::measure(env.pool);
+        summary.output = TaskOutput::Perf { peaks };
+    }
     Ok(CaseSummary {
         machine: machine.finish(),
         ..summary
@@ -215,7 +220,8 @@ fn finish_task(
             };
             fixed_point(stepper, solver, stop, env)
         }
-        Task::Bank { .. } => Ok(TaskOutput::Simulate),
+        // Perf's limits are measured after the summary has read the peak memory.
+        Task::Bank { .. } | Task::Perf => Ok(TaskOutput::Simulate),
         Task::Certify {
             exact,
             bound_d,

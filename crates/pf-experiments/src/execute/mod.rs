@@ -6,6 +6,7 @@ pub(crate) mod case;
 pub(crate) mod gauge_log;
 pub(crate) mod groups;
 pub(crate) mod interrupt;
+pub(crate) mod machine_peaks;
 pub(crate) mod measured;
 pub(crate) mod observed_step;
 pub(crate) mod observer;

@@ -11,6 +11,7 @@ pub(crate) mod diff;
 pub(crate) mod gauge_metrics;
 pub(crate) mod options;
 pub(crate) mod perf;
+pub(crate) mod perf_limits;
 pub(crate) mod phases;
 pub(crate) mod precision;
 pub(crate) mod precision_diff;

@@ -12,6 +12,7 @@ use pf_solvers::Registry;
 
 use super::diff::{Keyed, Sides, match_rows, timing};
 use super::options::OutputOptions;
+use super::perf_limits::machine_limits;
 use super::stats::{machines, spread_of, steal_max};
 use crate::error::{Result, bail};
 use crate::execute::runner::Results;
@@ -23,7 +24,7 @@ use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
 use pf_schema::path_safe;
 use pf_schema::write_csv;
-use pf_schema::{Case, Plan, SceneSource, Stop};
+use pf_schema::{Case, Plan, SceneSource, Stop, Task};
 use pf_schema::{DiffReport, DiffSide};
 use pf_schema::{PerfFailure, PerfReport, PerfRow};
 use pf_schema::{RunFigures, median};
@@ -89,6 +90,7 @@ fn plan(args: &PerfOptions, scenes: &[PathBuf]) -> Plan {
                     let source = SceneSource::File(scene.clone());
                     let id = case_id(scene, threads, passes, repeat);
                     let case = Case::simulate(id, label, source, &args.solver, args.steps, threads)
+                        .with_task(Task::Perf)
                         .with_warmup(2)
                         .with_stop(Stop::Passes(passes))
                         .with_repeat(repeat)
@@ -251,6 +253,7 @@ fn collect(args: &PerfOptions, scenes: &[PathBuf], results: &Results) -> PerfRep
         extra_passes: args.extra_passes,
         repeat: args.repeat,
         rows,
+        machine_limits: machine_limits(results.done.iter().map(|(_, s)| s)),
         failures,
         metadata: Metadata::collect(args.threads.iter().copied().max().unwrap_or(1)),
     }

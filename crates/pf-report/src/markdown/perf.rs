@@ -60,8 +60,40 @@ pub fn perf_markdown(report: &PerfReport) -> String {
             opt(r.speedup_vs_1_thread, 2)
         );
     }
+    limits(&mut s, report);
     notes(&mut s, report);
     s
+}
+
+/// This machine's limits per thread count (docs/design.md §5.14).
+fn limits(s: &mut String, report: &PerfReport) {
+    if report.machine_limits.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\nThis machine's limits (docs/design.md §5.14), measured in each case's process after its steps, the median over the cases of each thread count: the triad `a = b + s c` on three arrays of {} MiB (24 bytes per element), and independent multiply-add chains, as fused multiply-adds of the vector unit (AVX2) and as this build compiles them for any x86-64.\n",
+        report.machine_limits[0].triad_array_bytes >> 20
+    );
+    let _ = writeln!(
+        s,
+        "| threads | triad GB/s, 1 thread | triad GB/s, all threads | FMA GFLOP/s, 1 thread | FMA GFLOP/s, all threads | this build's GFLOP/s, 1 thread | this build's GFLOP/s, all threads |"
+    );
+    let _ = writeln!(s, "|---:|---:|---:|---:|---:|---:|---:|");
+    let opt = |v: Option<f64>| fixed(v, 1, "-");
+    for m in &report.machine_limits {
+        let _ = writeln!(
+            s,
+            "| {} | {:.1} | {:.1} | {} | {} | {:.1} | {:.1} |",
+            m.threads,
+            m.triad_gbs_1,
+            m.triad_gbs,
+            opt(m.fma_gflops_1),
+            opt(m.fma_gflops),
+            m.portable_gflops_1,
+            m.portable_gflops
+        );
+    }
 }
 
 /// The lines under the table: the largest steal, the machines, the failed cases.
