@@ -86,6 +86,28 @@ pub struct StepRow {
     /// CPU time of everything else (ms).
     #[serde(default = "unknown")]
     pub other_cpu_ms: f64,
+    /// The step's counted work (docs/design.md §5.12; empty in steps.csv files written before
+    /// it was recorded, as for the six parts below): neighbour pairs found.
+    #[serde(default)]
+    pub work_neighbour_pairs: Option<u64>,
+    /// Density sums of the local steps.
+    #[serde(default)]
+    pub work_density_sums: Option<u64>,
+    /// Position updates of active constraints.
+    #[serde(default)]
+    pub work_projection_updates: Option<u64>,
+    /// 3-vector reads of the local steps.
+    #[serde(default)]
+    pub work_local_reads: Option<u64>,
+    /// 3-vector reads of the global steps.
+    #[serde(default)]
+    pub work_global_reads: Option<u64>,
+    /// 3-vector reads of the backend's preparation.
+    #[serde(default)]
+    pub work_prepare_reads: Option<u64>,
+    /// 3-vector reads of the accelerator's blends.
+    #[serde(default)]
+    pub work_accelerator_reads: Option<u64>,
 }
 
 fn unknown() -> f64 {
@@ -127,6 +149,13 @@ impl StepRow {
             local_cpu_ms: r.cpu.local_ms,
             global_cpu_ms: r.cpu.global_ms,
             other_cpu_ms: r.cpu.other_ms,
+            work_neighbour_pairs: Some(r.work.neighbour_pairs),
+            work_density_sums: Some(r.work.density_sums),
+            work_projection_updates: Some(r.work.projection_updates),
+            work_local_reads: Some(r.work.local_reads),
+            work_global_reads: Some(r.work.global_reads),
+            work_prepare_reads: Some(r.work.prepare_reads),
+            work_accelerator_reads: Some(r.work.accelerator_reads),
         }
     }
 

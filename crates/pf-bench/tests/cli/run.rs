@@ -55,6 +55,15 @@ fn run_writes_steps_csv_and_summary_that_agree() {
             cpu > 0.0 && (cpu - parts).abs() <= 1e-9 * cpu,
             "{cpu} {parts}"
         );
+        // The counted work (§5.12): pairs found and reads of both steps, none of a
+        // preparation or an accelerator with the diagonal solve alone.
+        for column in ["neighbour_pairs", "local_reads", "global_reads"] {
+            assert!(num(r, &format!("work_{column}")) > 0.0, "{column}");
+        }
+        assert_eq!(
+            num(r, "work_prepare_reads") + num(r, "work_accelerator_reads"),
+            0.0
+        );
     }
     let last_time: f64 = rows[3][col("time_s")].parse().unwrap();
     assert!((figures["simulated_time_s"].as_f64().unwrap() - last_time).abs() < 1e-9);
