@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job (`pfbench compare` without a scene: the built-in small dam break, the paper's
+# `pfbench compare` with its defaults (no scene: the built-in small dam break, the paper's
 # six solvers, tau 1e-3, 1e-2 and 1e-4, a reference run), kept under results/compare_small/.
 # On a 2-core machine: about a minute.
 set -euo pipefail

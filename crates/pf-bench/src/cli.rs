@@ -58,7 +58,7 @@ pub(crate) enum Command {
         /// A result directory, or a folder of them (e.g. results/).
         dir: PathBuf,
     },
-    /// Two reports of one experiment (compare, sweep-rho, perf) row by row: the timing ratio
+    /// Two reports of one experiment (compare, sweep-rho, perf, precision) row by row: the ratio
     /// with its noise, a verdict, and what changed besides the time; `--fail-above` for
     /// regression checks.
     Diff(DiffArgs),
