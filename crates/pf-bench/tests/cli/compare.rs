@@ -201,6 +201,7 @@ fn compare_writes_tables_runs_and_plots_that_agree() {
     assert!((scene_r["reference"]["tau"].as_f64().unwrap() - 1e-5).abs() < 1e-18);
     let runs = scene_r["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 4);
+    assert_unconverged_mark_distinguishes(&out, runs);
 
     // Every case ran alone into cases/<id>/ with a row per step in its steps.csv.
     for run in runs.iter().chain([&scene_r["reference"]]) {
@@ -468,4 +469,30 @@ fn compare_under_cfl_without_a_reference_measures_no_deviation() {
         cfl.join("error_p99_vs_time-hydrostatic_column.png")
             .is_file()
     );
+}
+
+/// The `‡` of Table 1 marks the entries judged against an unconverged reference only where
+/// it tells entries apart: when every entry is, the legend says so once and no entry is
+/// marked.
+fn assert_unconverged_mark_distinguishes(out: &Path, runs: &[serde_json::Value]) {
+    let md = std::fs::read_to_string(out.join("table.md")).unwrap();
+    let table: String = md
+        .lines()
+        .skip_while(|l| !l.starts_with("| solver |"))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    let flagged = |r: &serde_json::Value| r["judged_by_unconverged_reference"] == true;
+    // Table 1 shows the first tau's runs: one per solver.
+    let shown: Vec<&serde_json::Value> =
+        runs.iter().filter(|r| r["tau"] == runs[0]["tau"]).collect();
+    if shown.iter().all(|r| flagged(r)) {
+        assert!(!table.contains('‡'), "{md}");
+        assert!(md.contains("Every entry's deviation verdict"), "{md}");
+    } else {
+        assert_eq!(
+            table.matches('‡').count(),
+            shown.iter().filter(|r| flagged(r)).count(),
+            "{md}"
+        );
+    }
 }

@@ -7,10 +7,21 @@ use super::numbers::thousands;
 use super::steal::{most_stolen, stolen_sentence};
 use pf_schema::{CompareReport, Ranking, RunResult, SceneResult};
 
+/// Whether every entry of the table was judged against an unconverged reference: then the
+/// `‡` would mark them all and tell none apart, and the legend says it once instead.
+fn every_entry_unconverged(report: &CompareReport) -> bool {
+    let mut runs = report
+        .scenes
+        .iter()
+        .flat_map(|sc| sc.table_runs())
+        .peekable();
+    runs.peek().is_some() && runs.all(|r| r.judged_by_unconverged_reference)
+}
+
 /// A Table 1 entry: the median over trials of the mean ms per step with its range, bold
 /// for a clear winner, `≈` when tied with the fastest, `†` with artifacts, `‡` when judged
-/// against an unconverged reference.
-fn cell(ranking: &Ranking, run: &RunResult) -> String {
+/// against an unconverged reference (`mark_unconverged`: unless every entry is).
+fn cell(ranking: &Ranking, run: &RunResult, mark_unconverged: bool) -> String {
     let ms = match &run.timing {
         Some(t) if t.mean_ms_per_step.values.len() > 1 => format!(
             "{:.1} ms [{:.1}-{:.1}]",
@@ -18,7 +29,7 @@ fn cell(ranking: &Ranking, run: &RunResult) -> String {
         ),
         _ => format!("{:.1} ms", run.ms_per_step()),
     };
-    let unconverged = if run.judged_by_unconverged_reference {
+    let unconverged = if mark_unconverged && run.judged_by_unconverged_reference {
         " ‡"
     } else {
         ""
@@ -52,12 +63,13 @@ pub fn table1_markdown(report: &CompareReport) -> String {
     let _ = writeln!(s);
     let _ = writeln!(s, "|---|{}", "---:|".repeat(report.scenes.len()));
     let rankings: Vec<Ranking> = report.scenes.iter().map(|sc| sc.ranking()).collect();
+    let mark_unconverged = !every_entry_unconverged(report);
     for spec in &report.solvers {
         let _ = write!(s, "| {spec} |");
         for (scene, ranking) in report.scenes.iter().zip(&rankings) {
             let entry = match scene.table_runs().find(|r| &r.solver.spec == spec) {
                 None => "-".to_string(),
-                Some(r) => cell(ranking, r),
+                Some(r) => cell(ranking, r, mark_unconverged),
             };
             let _ = write!(s, " {entry} |");
         }
@@ -118,14 +130,19 @@ fn legend(report: &CompareReport) -> String {
          Bold: the fastest artifact-free solver of the scene, when the bootstrap 95% interval of \
          its median lies clear of every other artifact-free solver's; ≈: tied with the fastest \
          (the intervals overlap, so the data cannot tell them apart; with 3 trials the interval \
-         is about the range; with one trial neither mark is given). †: not artifact-free (see below). ‡: its deviation verdict is \
-         against a reference that did not converge (see the reference lines below). A run is \
+         is about the range; with one trial neither mark is given). †: not artifact-free (see below). {} A run is \
          artifact-free when no value is NaN, no particle leaves the container or enters an \
          obstacle, the mean density error of every step stays at or under {:.2}%, and (in a \
          scene with a reference run) the particles end on average at most {} d from where the \
          reference run puts them (docs/design.md §5; the largest single distance is in the \
          table below).",
         trials_text(report),
+        match every_entry_unconverged(report) {
+            true =>
+                "Every entry's deviation verdict is against a reference that did not converge (see the reference lines below), so no entry is marked for it.",
+            false =>
+                "‡: its deviation verdict is against a reference that did not converge (see the reference lines below).",
+        },
         100.0 * b.max_density_error,
         b.max_deviation_d
     )
@@ -262,9 +279,14 @@ pub fn table_markdown(report: &CompareReport) -> String {
     };
     let _ = writeln!(
         s,
-        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry, interleaved; {} threads on \"{}\"; commit {}; {}.\n",
+        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry{}; {} threads; the report written on \"{}\" (where the runs were timed on other machines, the lines under the table say so); commit {}; {}.\n",
         report.warmup,
         trials_text(report),
+        if report.repeat > 1 {
+            ", interleaved"
+        } else {
+            ""
+        },
         m.threads,
         m.cpu,
         m.commit,
