@@ -54,3 +54,103 @@ fn every_committed_result_directory_redraws_from_its_json() {
         }
     }
 }
+
+/// The repository's root.
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Every committed result directory (outside `archive/`) has a findings page, its
+/// `README.md`, and results/README.md links it.
+#[test]
+fn every_result_directory_has_a_findings_page_the_index_links() {
+    let experiments = Experiments::builtin();
+    let index = std::fs::read_to_string(root().join("results/README.md")).unwrap();
+    let results = root().join("results");
+    let mut missing = Vec::new();
+    for (dir, _) in results_dirs(&experiments) {
+        let rel = dir
+            .strip_prefix(&results)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        if rel.starts_with("archive") {
+            continue;
+        }
+        let page = format!("{rel}/README.md");
+        if !dir.join("README.md").is_file() || !index.contains(&format!("({page})")) {
+            missing.push(page);
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "findings pages missing or not linked: {missing:?}"
+    );
+}
+
+/// Whether `word` looks like a commit hash: 7 to 12 or 40 lowercase hex digits, with both a
+/// digit and a letter.
+fn commit_like(word: &str) -> bool {
+    let hex = word
+        .chars()
+        .all(|c| c.is_ascii_digit() || ('a'..='f').contains(&c));
+    let mixed =
+        word.chars().any(|c| c.is_ascii_digit()) && word.chars().any(|c| c.is_ascii_alphabetic());
+    hex && mixed && (matches!(word.len(), 7..=12) || word.len() == 40)
+}
+
+/// The Markdown files under `dir`, recursively (outside `archive/` and `cases/`).
+fn markdown_files(dir: &Path, found: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if path.is_dir() && name != "archive" && name != "cases" && name != "runs" {
+            markdown_files(&path, found);
+        } else if name == "README.md"
+            || (dir.starts_with(root().join("docs")) && name.ends_with(".md"))
+        {
+            found.push(path);
+        }
+    }
+}
+
+/// README.md, the guide in docs/ and the findings pages speak of the software: no issue
+/// or session numbers, no "this wave", and no commit hash outside the provenance table of
+/// results/README.md.
+#[test]
+fn the_project_text_names_no_issue_session_or_commit() {
+    let mut files = vec![root().join("README.md")];
+    markdown_files(&root().join("docs"), &mut files);
+    markdown_files(&root().join("results"), &mut files);
+    let mut found = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let text = match text.split_once("\n## Provenance") {
+            Some((before, _)) if file.ends_with("results/README.md") => before.to_string(),
+            _ => text,
+        };
+        let lower = text.to_lowercase();
+        for phrase in ["this wave", "issue #"] {
+            if lower.contains(phrase) {
+                found.push(format!("{}: {phrase}", file.display()));
+            }
+        }
+        let words: Vec<&str> = lower
+            .split(|c: char| !c.is_ascii_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .collect();
+        for pair in words.windows(2) {
+            if matches!(pair[0], "issue" | "issues" | "session" | "sessions")
+                && pair[1].chars().all(|c| c.is_ascii_digit())
+            {
+                found.push(format!("{}: {} {}", file.display(), pair[0], pair[1]));
+            }
+        }
+        for word in text.split(|c: char| !c.is_ascii_alphanumeric()) {
+            if commit_like(word) {
+                found.push(format!("{}: {word}", file.display()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "{found:#?}");
+}
