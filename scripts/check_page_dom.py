@@ -63,9 +63,11 @@ def main():
     problems = []
     if dom.scripts:
         problems.append(f"{dom.scripts} script elements")
+    # A link's fragment (#section) names a place in the file, not a file.
     missing = [
         l for l in dom.links + dom.images
-        if "://" not in l and not os.path.exists(os.path.join(directory, l))
+        if "://" not in l and not l.startswith("#")
+        and not os.path.exists(os.path.join(directory, l.split("#")[0]))
     ]
     if missing:
         problems.append(f"links to missing files: {missing[:3]}")

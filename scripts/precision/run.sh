@@ -12,7 +12,9 @@
 #
 # Environment: SIZES (default "30k"; "30k 88k" adds the 88k dam break), FORMULATIONS
 # (default "selection"), BANK_TIMES (default "0.15,0.5,1.0"), REPEAT (default 3), SOLVERS,
-# SITTING2 (default 1: the second sitting; 0: none), PFBENCH (the binary).
+# SITTING2 (default 1: the second sitting; 0: none), STUDIES (default 0; 1: the side
+# studies below), PFBENCH (the binary). The committed result: the defaults, then
+# SIZES=88k BANK_TIMES=0.15,0.5, then STUDIES=1 SITTING2=0.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
@@ -39,6 +41,22 @@ for size in $SIZES; do
     [ "$SITTING2" = 1 ] && precision "$bank" "${out}_sitting2" "$formulation" 1
   done
 done
+# The side studies (STUDIES=1): the centered formulation on the 30k state at 0.15 s, the
+# process's CPU time on 1 and 2 threads, and the damped relaxation s_j = gamma n_j.
+if [ "${STUDIES:-0}" = 1 ]; then
+  b=results/precision/bank_30k
+  "$PFBENCH" precision "$b" --times 0.15 --formulations centered --relaxations none,neighbor_count \
+    --solvers jacobi-1,cg-1,ldlt,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson --repeat 1 \
+    --out results/precision/dam_break_30k_centered --resume --quiet
+  for t in 1 2; do
+    "$PFBENCH" precision "$b" --times 0.5 --relaxations none \
+      --solvers jacobi-1,cg-1,ldlt,chebyshev,jacobi-1+anderson --repeat 2 --threads "$t" \
+      --out "results/precision/dam_break_30k_selection_threads$t" --resume --quiet
+  done
+  "$PFBENCH" precision "$b" --relaxations damped:0.5,damped:0.25 \
+    --solvers jacobi-1,cg-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson --repeat 1 \
+    --out results/precision/dam_break_30k_selection_damped --resume --quiet
+fi
 # The pages without links to the uncommitted cases: each page is written with its cases
 # moved out of the result directory, and moved back.
 aside=$(mktemp -d)
