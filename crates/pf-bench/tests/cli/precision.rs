@@ -99,6 +99,7 @@ fn precision_records_every_iteration_and_certifies_the_fixed_point() {
     assert_eq!(problem["fixed_point"]["certified"], true, "{problem}");
     let residual = problem["fixed_point"]["residual_d"].as_f64().unwrap();
     assert!(residual <= 1e-9, "{residual}");
+    assert_contraction_without_the_exact_solve(&bank, dir.path(), problem);
     let curves = report["curves"].as_array().unwrap();
     assert_eq!(curves.len(), 6, "3 solvers x 2 trials");
     for c in curves {
@@ -197,4 +198,33 @@ fn recompute_residual(bank: &Path, out: &Path) {
         })
         .unwrap();
     assert!(residual <= 1.5e-9, "recomputed residual {residual:e}");
+}
+
+/// Without `diagonal` in the run, the contraction comes from `jacobi-1`, whose iterates are
+/// the diagonal solve's in `selection`: the same figure.
+fn assert_contraction_without_the_exact_solve(bank: &Path, dir: &Path, with: &serde_json::Value) {
+    let out = dir.join("wp-without-exact");
+    run_ok(&[
+        "precision",
+        bank.to_str().unwrap(),
+        "--times",
+        "0.1",
+        "--relaxations",
+        "none",
+        "--solvers",
+        "jacobi-1",
+        "--repeat",
+        "1",
+        "--max-iterations",
+        "60",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let report = json(&out.join("precision.json"));
+    let (a, b) = (
+        with["contraction"].as_f64().unwrap(),
+        report["problems"][0]["contraction"].as_f64().unwrap(),
+    );
+    assert!(a > 0.0 && a < 1.0 && (a - b).abs() <= 1e-6 * a, "{a} {b}");
 }

@@ -21,3 +21,13 @@ pub(crate) fn reference_solver(formulation: FormulationSpec) -> &'static str {
         FormulationSpec::Centered => "ldlt",
     }
 }
+
+/// The solver specs whose iterates are a formulation's exact global solve's, the exact solve
+/// first: in `selection`, whose system is diagonal, one Jacobi sweep and the factorisation
+/// solve it exactly too (docs/design.md §3.2).
+pub(crate) fn exact_iterates(formulation: FormulationSpec) -> &'static [&'static str] {
+    match formulation {
+        FormulationSpec::Selection => &["diagonal", "jacobi-1", "ldlt"],
+        FormulationSpec::Centered => &["ldlt"],
+    }
+}

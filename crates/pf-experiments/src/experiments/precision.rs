@@ -10,7 +10,7 @@ use crate::error::{Context as _, Result, bail};
 use serde::{Deserialize, Serialize};
 
 use super::bank::{Bank, BankOptions};
-use super::defaults::reference_solver;
+use super::defaults::{exact_iterates, reference_solver};
 use super::options::{OutputOptions, split_specs};
 use super::precision_diff::precision_diff;
 use super::work_precision::{contraction, equal_accuracy, first_reaching, profiles, solver_groups};
@@ -84,6 +84,8 @@ struct PlannedProblem {
     source: SceneSource,
     overrides: SceneOverrides,
     exact: String,
+    /// The solvers whose curve is the plain exact iteration's ([`exact_iterates`]).
+    plain: &'static [&'static str],
     finder: String,
 }
 
@@ -157,6 +159,7 @@ fn problems(args: &PrecisionOptions) -> Result<Vec<PlannedProblem>> {
                             .clone()
                             .unwrap_or_else(|| format!("{exact}+anderson:m=8")),
                         exact,
+                        plain: exact_iterates(f),
                     });
                 }
             }
@@ -269,7 +272,12 @@ fn collected_problem(p: &PlannedProblem, results: &Results, args: &PrecisionOpti
             }),
             _ => None,
         });
-    let plain = curve(results, &p.problem, &p.exact, 0);
+    // The plain exact iteration's curve: the exact solve's, or that of a solver with its
+    // iterates where the exact solve was not run.
+    let plain = p
+        .plain
+        .iter()
+        .find_map(|s| curve(results, &p.problem, s, 0).filter(|c| !c.points.is_empty()));
     Problem {
         fixed_point,
         contraction: plain.as_ref().and_then(contraction),
