@@ -38,6 +38,17 @@ fn bank(dir: &Path) -> std::path::PathBuf {
     bank
 }
 
+/// One step from the bank's 0.1 s state with relaxation `none`, `solvers`, `repeat` trials
+/// and K_max 60, into `out`.
+fn precision(bank: &Path, out: &Path, solvers: &str, repeat: &str) {
+    let (bank, out) = (bank.to_str().unwrap(), out.to_str().unwrap());
+    let options = ["--relaxations", "none", "--max-iterations", "60", "--quiet"];
+    let mut args = vec!["precision", bank, "--times", "0.1", "--solvers", solvers];
+    args.extend(["--repeat", repeat, "--out", out]);
+    args.extend(options);
+    run_ok(&args);
+}
+
 #[test]
 fn a_bank_state_resumes_the_original_run_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
@@ -77,23 +88,7 @@ fn precision_records_every_iteration_and_certifies_the_fixed_point() {
     let dir = tempfile::tempdir().unwrap();
     let bank = bank(dir.path());
     let out = dir.path().join("wp");
-    run_ok(&[
-        "precision",
-        bank.to_str().unwrap(),
-        "--times",
-        "0.1",
-        "--relaxations",
-        "none",
-        "--solvers",
-        "diagonal,jacobi-1,chebyshev",
-        "--repeat",
-        "2",
-        "--max-iterations",
-        "60",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    precision(&bank, &out, "diagonal,jacobi-1,chebyshev", "2");
     let report = json(&out.join("precision.json"));
     let problem = &report["problems"][0];
     assert_eq!(problem["fixed_point"]["certified"], true, "{problem}");
@@ -204,23 +199,7 @@ fn recompute_residual(bank: &Path, out: &Path) {
 /// the diagonal solve's in `selection`: the same figure.
 fn assert_contraction_without_the_exact_solve(bank: &Path, dir: &Path, with: &serde_json::Value) {
     let out = dir.join("wp-without-exact");
-    run_ok(&[
-        "precision",
-        bank.to_str().unwrap(),
-        "--times",
-        "0.1",
-        "--relaxations",
-        "none",
-        "--solvers",
-        "jacobi-1",
-        "--repeat",
-        "1",
-        "--max-iterations",
-        "60",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    precision(bank, &out, "jacobi-1", "1");
     let report = json(&out.join("precision.json"));
     let (a, b) = (
         with["contraction"].as_f64().unwrap(),

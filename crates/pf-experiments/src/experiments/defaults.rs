@@ -14,12 +14,10 @@ pub(crate) fn default_solver(formulation: FormulationSpec) -> &'static str {
     }
 }
 
-/// The reference solver of a formulation: an exact global solve.
+/// The reference solver of a formulation: its exact global solve, the first of
+/// [`exact_iterates`].
 pub(crate) fn reference_solver(formulation: FormulationSpec) -> &'static str {
-    match formulation {
-        FormulationSpec::Selection => default_solver(formulation),
-        FormulationSpec::Centered => "ldlt",
-    }
+    exact_iterates(formulation)[0]
 }
 
 /// The solver specs whose iterates are a formulation's exact global solve's, the exact solve

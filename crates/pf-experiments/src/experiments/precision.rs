@@ -84,8 +84,6 @@ struct PlannedProblem {
     source: SceneSource,
     overrides: SceneOverrides,
     exact: String,
-    /// The solvers whose curve is the plain exact iteration's ([`exact_iterates`]).
-    plain: &'static [&'static str],
     finder: String,
 }
 
@@ -159,7 +157,6 @@ fn problems(args: &PrecisionOptions) -> Result<Vec<PlannedProblem>> {
                             .clone()
                             .unwrap_or_else(|| format!("{exact}+anderson:m=8")),
                         exact,
-                        plain: exact_iterates(f),
                     });
                 }
             }
@@ -274,8 +271,8 @@ fn collected_problem(p: &PlannedProblem, results: &Results, args: &PrecisionOpti
         });
     // The plain exact iteration's curve: the exact solve's, or that of a solver with its
     // iterates where the exact solve was not run.
-    let plain = p
-        .plain
+    let same_iterates = p.overrides.formulation.map_or(&[][..], exact_iterates);
+    let plain = same_iterates
         .iter()
         .find_map(|s| curve(results, &p.problem, s, 0).filter(|c| !c.points.is_empty()));
     Problem {
