@@ -14,6 +14,8 @@ pub(crate) struct RunProgress {
     length: u64,
     /// The run is measured in simulated milliseconds, not steps.
     until: bool,
+    /// What `length` counts.
+    unit: &'static str,
     /// Plain lines are printed (a hidden bar, not quiet).
     plain: bool,
     /// The next tenth at which a plain line is printed.
@@ -47,6 +49,7 @@ impl RunProgress {
             bar,
             length: length.max(1),
             until: until_s.is_some(),
+            unit,
             plain,
             next_tenth: 1,
         }
@@ -63,8 +66,7 @@ impl RunProgress {
         self.bar.set_position(position);
         if self.plain && position * 10 >= self.next_tenth * self.length {
             self.next_tenth = position * 10 / self.length + 1;
-            let unit = if self.until { "ms simulated" } else { "steps" };
-            eprintln!("  {position}/{} {unit}: {line}", self.length);
+            eprintln!("  {position}/{} {}: {line}", self.length, self.unit);
         }
     }
 
