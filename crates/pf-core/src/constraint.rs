@@ -240,6 +240,7 @@ impl ConstraintSet<'_> {
         }
         let row = (fluid.len() + boundary.len()) as u64;
         work.density_sums += 1;
+        work.density_terms += row;
         work.local_reads += row;
         let rho = self.density_at(&xi, fluid, boundary, |_, j| x[j]);
         *reference = proof.reference(i, rho, row_path);
@@ -255,6 +256,7 @@ impl ConstraintSet<'_> {
         let volume = self.mass / self.rest_density;
         let base = moves.len();
         moves.resize(base + fluid.len(), Vec3::zeros());
+        work.moves_written += fluid.len() as u64;
         let disp = &mut moves[base..];
         grad.resize(fluid.len(), Vec3::zeros());
         let mut own = Vec3::zeros();
@@ -275,6 +277,7 @@ impl ConstraintSet<'_> {
                 grad_i += (self.psi[b as usize] / self.rest_density) * gw;
             }
             work.projection_updates += 1;
+            work.update_terms += fluid.len() as u64;
             work.local_reads += row + fluid.len() as u64;
             let lambda = -c / (grad_i.norm_squared() + norm2 + params.epsilon);
             own += (lambda * scale(i)) * grad_i;
@@ -285,6 +288,7 @@ impl ConstraintSet<'_> {
                 break;
             }
             work.density_sums += 1;
+            work.density_terms += row;
             work.local_reads += row;
             let rho = self.density_at(&(xi + own), fluid, boundary, |k, j| x[j] + disp[k]);
             c = violation(rho);

@@ -18,6 +18,7 @@ pub mod neighbours;
 pub mod observe;
 mod parallel;
 pub mod particles;
+pub mod phase_cost;
 pub mod random;
 pub mod scheme;
 pub mod setup;
@@ -37,6 +38,7 @@ pub use metrics::{StageCpu, StepRecord, StepStatus};
 pub use neighbours::{Csr, Neighbours};
 pub use parallel::{deterministic_sum, max_and_finite};
 pub use particles::{Aabb, Boundary, Fluid, Region};
+pub use phase_cost::{PhaseCost, StepCosts, StepShape};
 pub use scheme::{Scheme, StopMeasure, StopRule, TimeStepControl};
 pub use setup::SetupError;
 pub use solver::{

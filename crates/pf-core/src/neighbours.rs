@@ -86,6 +86,8 @@ pub struct Neighbours {
     pub(crate) boundary: Csr,
     /// Which search made the lists: lists of different searches never share it (0: none).
     pub(crate) generation: u64,
+    /// Candidate pairs whose distance the search computed (fluid upper rows and boundary).
+    pub(crate) tested: u64,
 }
 
 impl Neighbours {
@@ -108,6 +110,12 @@ impl Neighbours {
     /// a clone keeps it.
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+
+    /// Candidate pairs whose distance the search that made the lists computed: the fluid's
+    /// upper rows (each pair once) and the boundary's (docs/design.md §2.6).
+    pub fn pairs_tested(&self) -> u64 {
+        self.tested
     }
 
     /// Number of fluid particles the lists are for.
@@ -181,6 +189,8 @@ fn row_slices<'a>(counts: &'a [u32], indices: &'a [u32]) -> impl Iterator<Item =
 struct Rows {
     counts: Vec<u32>,
     indices: Vec<u32>,
+    /// Candidates whose distance was computed.
+    tested: u64,
 }
 
 /// Up to 27 slot ranges of the cells around a point, ascending, adjacent ones merged.
@@ -352,6 +362,8 @@ impl NeighbourSearch {
             Ok(()) => {
                 concatenate(&boundary_rows, &mut out.boundary);
                 out.generation = GENERATIONS.fetch_add(1, Ordering::Relaxed);
+                let chunks = fluid_rows.iter().chain(&boundary_rows);
+                out.tested = chunks.map(|c| c.tested).sum();
             }
             Err(_) => *out = Neighbours::default(),
         }
@@ -377,6 +389,7 @@ impl NeighbourSearch {
         chunks.enumerate().for_each(|(c, (rows, chunk))| {
             rows.counts.clear();
             rows.indices.clear();
+            rows.tested = 0;
             let (mut cell, mut runs) = (usize::MAX, Runs::EMPTY);
             for (i, &xi) in (c * CHUNK..).zip(chunk) {
                 // Sorted particles of one cell follow each other: their runs are shared.
@@ -385,15 +398,17 @@ impl NeighbourSearch {
                     (cell, runs) = (here, self.runs(cells, &xi));
                 }
                 let from = if upper { i + 1 } else { 0 };
-                let found = push_within(&mut rows.indices, points, &runs, &xi, r2, from);
+                let (found, tested) = push_within(&mut rows.indices, points, &runs, &xi, r2, from);
                 rows.counts.push(found);
+                rows.tested += tested;
             }
         });
     }
 }
 
 /// Appends to `list` the slots `j >= from` of `runs` whose point lies closer than
-/// `sqrt(r2)` to `p`, in slot order; returns how many. Branch-free: every candidate is
+/// `sqrt(r2)` to `p`, in slot order; returns how many, and how many candidates it tested.
+/// Branch-free: every candidate is
 /// written and the end only advances for a hit (a hit is a coin toss for the predictor).
 #[inline]
 fn push_within(
@@ -403,7 +418,7 @@ fn push_within(
     p: &Vec3,
     r2: f64,
     from: usize,
-) -> u32 {
+) -> (u32, u64) {
     let before = list.len();
     let tails = || runs.iter().map(|r| r.start.max(from).min(r.end)..r.end);
     let candidates: usize = tails().map(|r| r.len()).sum();
@@ -416,7 +431,7 @@ fn push_within(
         }
     }
     list.truncate(end);
-    (end - before) as u32
+    ((end - before) as u32, candidates as u64)
 }
 
 /// Refuses the chunks' rows when the pairs they make, each stored one standing for `copies`
@@ -518,6 +533,14 @@ mod tests {
         assert!(seen.iter().enumerate().all(|(k, &i)| k == i as usize));
         assert_eq!(rows(&nb.fluid), brute_force(fluid, fluid, r, true));
         assert_eq!(rows(&nb.boundary), brute_force(fluid, boundary, r, false));
+        // Tested: every later fluid slot and every boundary point in the 27 cells around.
+        let cell = |p: &Vec3| search.geometry.cell_coords(p);
+        let near = |a: &Vec3, b: &Vec3| (0..3).all(|k| cell(a)[k].abs_diff(cell(b)[k]) <= 1);
+        let later = |i: usize| fluid[i + 1..].iter().filter(|q| near(&fluid[i], q)).count();
+        let walls = |p: &Vec3| boundary.iter().filter(|q| near(p, q)).count();
+        let tested =
+            (0..fluid.len()).map(later).sum::<usize>() + fluid.iter().map(walls).sum::<usize>();
+        assert_eq!(nb.pairs_tested(), tested as u64);
         // A second search of the same points reuses the buffers and gives the same lists.
         let again = nb.clone();
         search.sort_fluid(fluid);

@@ -431,6 +431,7 @@ impl Stepper {
         let mut start_work = WorkCount {
             neighbour_pairs: (neighbours.fluid.indices.len() + neighbours.boundary.indices.len())
                 as u64,
+            pairs_tested: neighbours.pairs_tested(),
             ..WorkCount::default()
         };
         let prepared = match prepare_backend(solver.backend_mut(), &context) {

@@ -11,10 +11,20 @@ use std::ops::AddAssign;
 pub struct WorkCount {
     /// Fluid-fluid and fluid-boundary pairs the neighbour search found.
     pub neighbour_pairs: u64,
+    /// Candidate pairs whose distance the neighbour search computed (§2.6: the fluid's upper
+    /// rows and the boundary's); not part of [`WorkCount::units`].
+    pub pairs_tested: u64,
     /// Density sums the local steps evaluated (a constraint proved inactive needs none).
     pub density_sums: u64,
     /// Position updates of active constraints (a projection is one or more updates).
     pub projection_updates: u64,
+    /// Neighbour terms (fluid and boundary) of the density sums: their part of `local_reads`.
+    pub density_terms: u64,
+    /// Fluid neighbours moved by the position updates (each read twice, its position and its
+    /// move; the rest of the updates' `local_reads` are boundary neighbours, read once).
+    pub update_terms: u64,
+    /// Neighbour moves the active constraints stored (one per fluid neighbour of each).
+    pub moves_written: u64,
     /// 3-vector reads of the local steps: one per neighbour in each density sum and in each
     /// update's gradient and move.
     pub local_reads: u64,
@@ -41,8 +51,12 @@ impl WorkCount {
 impl AddAssign for WorkCount {
     fn add_assign(&mut self, other: Self) {
         self.neighbour_pairs += other.neighbour_pairs;
+        self.pairs_tested += other.pairs_tested;
         self.density_sums += other.density_sums;
         self.projection_updates += other.projection_updates;
+        self.density_terms += other.density_terms;
+        self.update_terms += other.update_terms;
+        self.moves_written += other.moves_written;
         self.local_reads += other.local_reads;
         self.global_reads += other.global_reads;
         self.prepare_reads += other.prepare_reads;

@@ -11,8 +11,9 @@ use pf_core::{
     StepRecord, Stepper, StopRule, TimeStepControl, Vec3, Walls, WorkCount,
 };
 
-/// A jittered block packed at 0.9 d, so that most constraints are active.
-fn stepper() -> Stepper {
+/// A jittered block packed at 0.9 d, so that most constraints are active; at most `updates`
+/// position updates per constraint.
+fn stepper(updates: usize) -> Stepper {
     let scheme = Scheme {
         particle_radius: 0.025,
         rest_density: 1000.0,
@@ -22,7 +23,7 @@ fn stepper() -> Stepper {
         projection: LocalProjection {
             relaxation: Relaxation::None,
             tolerance: 1e-14,
-            max_iterations: 10,
+            max_iterations: updates,
             epsilon: 1e-6,
         },
         stop: StopRule::fixed_passes(8),
@@ -61,12 +62,16 @@ struct Seen {
 }
 
 fn observe(threads: usize) -> Seen {
+    observe_with(threads, 10)
+}
+
+fn observe_with(threads: usize, updates: usize) -> Seen {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| {
-        let mut sim = stepper();
+        let mut sim = stepper(updates);
         let mut solver = Solver::plain("diagonal", Box::new(DiagonalSolve));
         let first = sim.step(&mut solver).unwrap();
         let mut exact = DiagonalSolve;
@@ -143,4 +148,30 @@ fn counted_work_grows_with_each_iteration_and_ignores_the_thread_count() {
     let per_iteration = one.work[1].global_reads - first.global_reads;
     assert!(per_iteration > 4 * n as u64, "{per_iteration}");
     assert_eq!(per_iteration, first.global_reads);
+}
+
+#[test]
+fn the_local_steps_counts_add_up_to_its_reads() {
+    // One update per constraint: every constraint's density is summed once over its row,
+    // and each active one moves its fluid neighbours once (no boundary here).
+    let seen = observe_with(1, 1);
+    let first = seen.work[0];
+    let n = 9 * 9 * 9;
+    assert_eq!(first.density_sums, n);
+    assert_eq!(first.density_terms, first.neighbour_pairs);
+    assert!(
+        first.projection_updates > 0 && first.projection_updates <= n,
+        "{first:?}"
+    );
+    assert_eq!(first.update_terms, first.moves_written);
+    assert_eq!(
+        first.local_reads,
+        first.density_terms + 2 * first.update_terms
+    );
+    // The search tested each fluid pair at least once from one side.
+    assert!(2 * first.pairs_tested >= first.neighbour_pairs, "{first:?}");
+    // With ten updates, the re-sums add terms and the moves stay one per neighbour.
+    let ten = observe(1).work[0];
+    assert!(ten.density_terms > ten.neighbour_pairs, "{ten:?}");
+    assert!(ten.update_terms > ten.moves_written, "{ten:?}");
 }

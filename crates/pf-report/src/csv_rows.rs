@@ -343,6 +343,44 @@ pub fn perf_rows(report: &PerfReport) -> Vec<PerfCsvRow<'_>> {
         .collect()
 }
 
+/// A row of `roofline.csv`: one phase of one perf row against the roofs (docs/design.md
+/// §5.14).
+#[derive(Serialize)]
+pub struct RooflineCsvRow<'a> {
+    scene: &'a str,
+    threads: usize,
+    phase: &'a str,
+    ms_per_step: f64,
+    gflops: f64,
+    compulsory_gbs: f64,
+    gathered_gbs: f64,
+    flops_per_compulsory_byte: f64,
+    bound_ms: f64,
+    fraction_of_bound: f64,
+}
+
+/// The rows of `roofline.csv`: every phase of every perf row that counted them.
+pub fn roofline_rows(report: &PerfReport) -> Vec<RooflineCsvRow<'_>> {
+    let phases = report
+        .rows
+        .iter()
+        .flat_map(|r| r.roofline.iter().map(move |p| (r, p)));
+    phases
+        .map(|(r, p)| RooflineCsvRow {
+            scene: &r.scene,
+            threads: r.threads,
+            phase: &p.phase,
+            ms_per_step: p.ms,
+            gflops: p.gflops,
+            compulsory_gbs: p.compulsory_gbs,
+            gathered_gbs: p.gathered_gbs,
+            flops_per_compulsory_byte: p.intensity,
+            bound_ms: p.bound_ms,
+            fraction_of_bound: p.fraction_of_bound,
+        })
+        .collect()
+}
+
 /// A row of `validate.csv`: one gauge of one run against the experiment.
 #[derive(Serialize)]
 pub struct ValidationRow<'a> {

@@ -14,13 +14,14 @@ mod report_page;
 pub use chart::{Chart, write_chart};
 pub use charts::compare::compare_charts;
 pub use charts::convergence::convergence_charts;
+pub use charts::perf::perf_charts;
 pub use charts::precision::precision_charts;
 pub use charts::stability::stability_charts;
 pub use charts::sweep::sweep_charts;
 pub use charts::validation::validation_charts;
 pub use csv_rows::{
-    convergence_rows, perf_rows, precision_rows, stability_rows, sweep_rows, table_rows,
-    validation_rows,
+    convergence_rows, perf_rows, precision_rows, roofline_rows, stability_rows, sweep_rows,
+    table_rows, validation_rows,
 };
 pub use error::ReportError;
 pub use font::register_font;

@@ -11,6 +11,7 @@ use super::metadata::{MachineState, Metadata};
 use super::plan::Case;
 use super::precision::{BankState, PrecisionPoint};
 use super::real;
+use super::roofline::PhaseCounts;
 use super::status::{RunStatus, StepOutcome};
 
 /// The solver as resolved from its spec: every parameter written out.
@@ -111,6 +112,10 @@ pub enum TaskOutput {
     Perf {
         /// The memory bandwidth and floating-point throughput measured after the steps.
         peaks: MachinePeaks,
+        /// The phases' counted work and the search's bound (none in summaries written
+        /// before they were counted).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        counts: Option<PhaseCounts>,
     },
 }
 

@@ -14,6 +14,7 @@ mod plan;
 mod precision;
 mod read;
 mod real;
+mod roofline;
 mod spread;
 mod stability;
 mod status;
@@ -52,6 +53,7 @@ pub use precision::{
     Profiles, ReachedCost, SolverGroup, Target,
 };
 pub use read::{ReadError, from_text, read};
+pub use roofline::{PhaseCounts, PhaseRoofline, PhaseWork};
 pub use spread::Spread;
 pub use stability::{
     CaseInfo, StabilityBounds, StabilityReport, StabilityResult, Verdict as StabilityVerdict, find,

@@ -7,6 +7,7 @@ use super::machine_peaks::MachinePeaks;
 
 use super::metadata::Metadata;
 use super::real;
+use super::roofline::PhaseRoofline;
 use super::spread::Spread;
 
 /// One scene on one thread count: the figures of the `passes` run and, when measured, of the
@@ -81,6 +82,10 @@ pub struct PerfRow {
         skip_serializing_if = "Option::is_none"
     )]
     pub steal_max: Option<f64>,
+    /// Each phase against the roofs of this thread count (empty in reports written before
+    /// the phases were counted).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub roofline: Vec<PhaseRoofline>,
 }
 
 /// A case that did not give figures.

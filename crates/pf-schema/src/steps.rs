@@ -2,7 +2,7 @@
 //! and read back by the collectors; the columns are the fields of [`StepRow`], units in
 //! their names.
 
-use pf_core::StepRecord;
+use pf_core::{StepRecord, WorkCount};
 use serde::{Deserialize, Serialize};
 
 use super::status::StepOutcome;
@@ -108,6 +108,19 @@ pub struct StepRow {
     /// 3-vector reads of the accelerator's blends.
     #[serde(default)]
     pub work_accelerator_reads: Option<u64>,
+    /// Candidate pairs the neighbour search tested (the four columns below are empty in
+    /// steps.csv files written before they were recorded).
+    #[serde(default)]
+    pub work_pairs_tested: Option<u64>,
+    /// Neighbour terms of the density sums.
+    #[serde(default)]
+    pub work_density_terms: Option<u64>,
+    /// Fluid neighbours moved by the position updates.
+    #[serde(default)]
+    pub work_update_terms: Option<u64>,
+    /// Neighbour moves the active constraints stored.
+    #[serde(default)]
+    pub work_moves_written: Option<u64>,
 }
 
 fn unknown() -> f64 {
@@ -156,7 +169,28 @@ impl StepRow {
             work_global_reads: Some(r.work.global_reads),
             work_prepare_reads: Some(r.work.prepare_reads),
             work_accelerator_reads: Some(r.work.accelerator_reads),
+            work_pairs_tested: Some(r.work.pairs_tested),
+            work_density_terms: Some(r.work.density_terms),
+            work_update_terms: Some(r.work.update_terms),
+            work_moves_written: Some(r.work.moves_written),
         }
+    }
+
+    /// The step's counted work, when its row recorded every part (docs/design.md §5.12).
+    pub fn work(&self) -> Option<WorkCount> {
+        Some(WorkCount {
+            neighbour_pairs: self.work_neighbour_pairs?,
+            pairs_tested: self.work_pairs_tested?,
+            density_sums: self.work_density_sums?,
+            projection_updates: self.work_projection_updates?,
+            density_terms: self.work_density_terms?,
+            update_terms: self.work_update_terms?,
+            moves_written: self.work_moves_written?,
+            local_reads: self.work_local_reads?,
+            global_reads: self.work_global_reads?,
+            prepare_reads: self.work_prepare_reads?,
+            accelerator_reads: self.work_accelerator_reads?,
+        })
     }
 
     /// Whether a value became NaN or infinite in this step.

@@ -76,6 +76,49 @@ fn perf_measures_each_scene_and_thread_count_in_its_own_process() {
         }
         assert_eq!(limit["triad_array_bytes"], 64 << 20);
     }
+    // Every row's four phases against its roofs; the search's candidates at least its pairs.
+    for row in rows {
+        let phases = row["roofline"].as_array().unwrap();
+        let names: Vec<&str> = phases
+            .iter()
+            .map(|p| p["phase"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "neighbour search",
+                "local step",
+                "global step",
+                "rest of step"
+            ]
+        );
+        for p in phases {
+            let fraction = p["fraction_of_bound"].as_f64().unwrap();
+            assert!(fraction > 0.0 && fraction.is_finite(), "{p}");
+            assert!(
+                p["gathered_gbs"].as_f64() >= p["compulsory_gbs"].as_f64(),
+                "{p}"
+            );
+        }
+    }
+    let counts = |passes: usize| {
+        let case = out.join(format!("cases/hydrostatic_column-1t-{passes}p-r0"));
+        json(&case.join("summary.json"))["output"]["counts"].clone()
+    };
+    let (two, four) = (counts(2), counts(4));
+    assert!(
+        two["search_bound_pairs_per_s"].as_f64().unwrap() > 0.0,
+        "{two}"
+    );
+    // The same search in both runs; twice the passes, twice the global steps' work.
+    assert_eq!(two["pairs_tested"], four["pairs_tested"]);
+    let global = |c: &serde_json::Value| c["phases"][2]["flops"].as_f64().unwrap();
+    assert_eq!(global(&four), 2.0 * global(&two), "{two} {four}");
+    let roofline = std::fs::read_to_string(out.join("roofline.csv")).unwrap();
+    assert_eq!(roofline.lines().count(), 1 + 2 * 4, "{roofline}");
+    for threads in [1, 2] {
+        assert!(out.join(format!("roofline-{threads}t.svg")).is_file());
+    }
     let case = json(&out.join("cases/hydrostatic_column-2t-2p-r0/summary.json"));
     assert_eq!(case["output"]["peaks"]["threads"], 2, "{case}");
     // Measured after the peak memory was read: the triad's 192 MiB are not in it.

@@ -15,6 +15,7 @@ use super::machine_peaks;
 use super::measured::{Measure, Meter, certified_fixed_point, certify, precision};
 use super::observed_step::observed_step;
 use super::observer::Observer;
+use super::perf_counts::phase_counts;
 use super::progress::RunProgress;
 use super::scene;
 use super::simulate::{Outcome, simulate};
@@ -146,7 +147,9 @@ pub(crate) fn execute(case: &Case, env: &Env, observer: &mut dyn Observer) -> Re
     let mut summary = summary(case, env, &start, info, &rows, outcome, output);
     if matches!(case.task, Task::Perf) && summary.status == RunStatus::Completed {
         let peaks = machine_peaks::measure(env.pool);
-        summary.output = TaskOutput::Perf { peaks };
+        let particles = (summary.fluid_particles, summary.boundary_particles);
+        let counts = phase_counts(&rows, case.warmup, particles, env.pool);
+        summary.output = TaskOutput::Perf { peaks, counts };
     }
     Ok(CaseSummary {
         machine: machine.finish(),

@@ -12,6 +12,7 @@ pub(crate) mod gauge_metrics;
 pub(crate) mod options;
 pub(crate) mod perf;
 pub(crate) mod perf_limits;
+pub(crate) mod perf_roofline;
 pub(crate) mod phases;
 pub(crate) mod precision;
 pub(crate) mod precision_diff;

@@ -13,11 +13,12 @@ use pf_solvers::Registry;
 use super::diff::{Keyed, Sides, match_rows, timing};
 use super::options::OutputOptions;
 use super::perf_limits::machine_limits;
+use super::perf_roofline::roofline;
 use super::stats::{machines, spread_of, steal_max};
 use crate::error::{Result, bail};
 use crate::execute::runner::Results;
 use crate::experiment::{Context, Experiment, Planned};
-use pf_report::{perf_markdown, perf_rows};
+use pf_report::{Chart, perf_charts, perf_markdown, perf_rows, roofline_rows};
 use pf_schema::CaseSummary;
 use pf_schema::Metadata;
 use pf_schema::RunStatus;
@@ -175,8 +176,16 @@ impl Experiment for Perf {
         perf_markdown(report)
     }
 
+    fn charts(&self, report: &PerfReport) -> Vec<Chart> {
+        perf_charts(report)
+    }
+
     fn write_csv(&self, dir: &Path, report: &PerfReport) -> Result<usize> {
         write_csv(&dir.join("perf.csv"), perf_rows(report))?;
+        if report.rows.iter().any(|r| !r.roofline.is_empty()) {
+            write_csv(&dir.join("roofline.csv"), roofline_rows(report))?;
+            return Ok(2);
+        }
         Ok(1)
     }
 
@@ -212,6 +221,7 @@ fn keyed(solver: &str, row: &PerfRow) -> Keyed {
 
 fn collect(args: &PerfOptions, scenes: &[PathBuf], results: &Results) -> PerfReport {
     let (mut rows, mut failures) = (Vec::new(), Vec::new());
+    let limits = machine_limits(results.done.iter().map(|(_, s)| s));
     for scene in scenes {
         for &threads in &args.threads {
             let mut runs: Vec<Vec<&CaseSummary>> = Vec::new();
@@ -240,7 +250,10 @@ fn collect(args: &PerfOptions, scenes: &[PathBuf], results: &Results) -> PerfRep
             }
             if let Some(base) = runs.first().filter(|t| !t.is_empty()) {
                 let extra = runs.get(1).filter(|t| !t.is_empty());
-                rows.push(row_of(base, extra.map(Vec::as_slice), threads, args));
+                let peaks = limits.iter().find(|p| p.threads == threads);
+                let mut row = row_of(base, extra.map(Vec::as_slice), threads, args);
+                row.roofline = roofline(base, peaks);
+                rows.push(row);
             }
         }
     }
@@ -253,7 +266,7 @@ fn collect(args: &PerfOptions, scenes: &[PathBuf], results: &Results) -> PerfRep
         extra_passes: args.extra_passes,
         repeat: args.repeat,
         rows,
-        machine_limits: machine_limits(results.done.iter().map(|(_, s)| s)),
+        machine_limits: limits,
         failures,
         metadata: Metadata::collect(args.threads.iter().copied().max().unwrap_or(1)),
     }
@@ -308,6 +321,7 @@ fn row_of(
         mean_ms_per_step_spread: Some(spread_of(&means)),
         machines: timed_on,
         steal_max: stolen,
+        roofline: Vec::new(),
     }
 }
 

@@ -10,7 +10,7 @@ pub(crate) fn machine_limits<'a>(
 ) -> Vec<MachinePeaks> {
     let mut measured: Vec<&MachinePeaks> = cases
         .filter_map(|s| match &s.output {
-            TaskOutput::Perf { peaks } => Some(peaks),
+            TaskOutput::Perf { peaks, .. } => Some(peaks),
             _ => None,
         })
         .collect();

@@ -5,6 +5,7 @@ pub(crate) mod convergence;
 pub(crate) mod diff;
 pub(crate) mod numbers;
 pub(crate) mod perf;
+pub(crate) mod perf_roofline;
 pub(crate) mod precision;
 pub(crate) mod precision_groups;
 pub(crate) mod run;

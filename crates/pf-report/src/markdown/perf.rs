@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use super::numbers::fixed;
+use super::perf_roofline::roofline_table;
 use super::steal::{most_stolen, stolen_sentence};
 use pf_schema::PerfReport;
 
@@ -61,6 +62,7 @@ pub fn perf_markdown(report: &PerfReport) -> String {
         );
     }
     limits(&mut s, report);
+    roofline_table(&mut s, report);
     notes(&mut s, report);
     s
 }
