@@ -12,6 +12,7 @@ pub mod diagonal;
 pub mod gauge;
 mod grid;
 pub mod kernel;
+pub mod memory_budget;
 pub mod metrics;
 mod morton;
 pub mod neighbours;

@@ -5,6 +5,22 @@
 /// Why a simulation (or its neighbour search) cannot be set up.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum SetupError {
+    /// A simulation whose estimated peak memory is more than the memory available.
+    #[error(
+        "{fluid} fluid and {boundary} boundary particles need about {estimate_gib:.1} GiB (docs/design.md §6), more than the {available_gib:.1} GiB left under {limit}: use a larger particle_radius or smaller fluid blocks, or free memory"
+    )]
+    MemoryBudget {
+        /// Fluid particles.
+        fluid: usize,
+        /// Boundary particles.
+        boundary: usize,
+        /// The estimated peak (GiB).
+        estimate_gib: f64,
+        /// The memory available (GiB).
+        available_gib: f64,
+        /// Which limit.
+        limit: &'static str,
+    },
     /// A scheme parameter outside its range.
     #[error("scheme field '{field}' = {value}: must be {expected}")]
     Scheme {

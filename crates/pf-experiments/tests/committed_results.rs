@@ -154,3 +154,27 @@ fn the_project_text_names_no_issue_session_or_commit() {
     }
     assert!(found.is_empty(), "{found:#?}");
 }
+
+/// The memory budget's estimate (docs/design.md §6) stays within 20% of the peaks the
+/// committed perf result measured, scene by scene and thread count by thread count.
+#[test]
+fn the_memory_estimate_is_within_a_fifth_of_the_measured_peaks() {
+    let report: pf_schema::PerfReport = pf_schema::read(&root().join("results/perf/perf.json"))
+        .expect("results/perf/perf.json reads");
+    assert!(report.rows.len() >= 5, "{}", report.rows.len());
+    for row in &report.rows {
+        let estimate = pf_core::memory_budget::estimated_peak_bytes(
+            row.fluid_particles,
+            row.boundary_particles,
+        ) as f64
+            / f64::from(1u32 << 20);
+        let peak = row.peak_rss_mib.expect("perf measures the peak");
+        let ratio = estimate / peak;
+        assert!(
+            (0.8..=1.2).contains(&ratio),
+            "{} on {} threads: estimate {estimate:.1} MiB, peak {peak:.1} MiB",
+            row.scene,
+            row.threads
+        );
+    }
+}

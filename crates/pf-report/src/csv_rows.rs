@@ -303,6 +303,7 @@ pub struct PerfCsvRow<'a> {
     ms_per_extra_pass: Option<f64>,
     ns_per_particle_per_pass: f64,
     peak_rss_mib: Option<f64>,
+    estimated_peak_mib: Option<f64>,
     bytes_per_fluid_particle: Option<f64>,
     speedup_vs_1_thread: Option<f64>,
     /// Largest share of CPU time stolen by the hypervisor during one of its trials (0-1).
@@ -335,6 +336,7 @@ pub fn perf_rows(report: &PerfReport) -> Vec<PerfCsvRow<'_>> {
                 ms_per_extra_pass: r.ms_per_extra_pass,
                 ns_per_particle_per_pass: r.ns_per_particle_per_pass,
                 peak_rss_mib: r.peak_rss_mib,
+                estimated_peak_mib: r.estimated_peak_mib,
                 bytes_per_fluid_particle: r.bytes_per_fluid_particle,
                 speedup_vs_1_thread: r.speedup_vs_1_thread,
                 steal_max: r.steal_max,

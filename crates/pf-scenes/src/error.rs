@@ -4,13 +4,13 @@
 /// An error reading, parsing or validating a scene.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    /// The file could not be read.
+    /// The file could not be read. (The reason is in the message and not a source, so that
+    /// a chain of errors printed with `{:#}` says it once.)
     #[error("{origin}: cannot read the scene file: {io}")]
     Read {
         /// The file.
         origin: String,
         /// The I/O error.
-        #[source]
         io: std::io::Error,
     },
     /// Malformed JSON, an unknown key or a value of the wrong type.
@@ -39,13 +39,12 @@ pub enum SceneError {
     },
     /// A scene whose particles the core refuses (e.g. a domain too large for the neighbour
     /// grid).
-    #[error("{origin}: {source}")]
+    #[error("{origin}: {reason}")]
     Setup {
         /// The file.
         origin: String,
-        /// The core's reason.
-        #[source]
-        source: pf_core::SetupError,
+        /// The core's reason (in the message, not a source, as for `Read`).
+        reason: pf_core::SetupError,
     },
     /// A value that parses but makes no valid scene.
     #[error("{origin}: field '{field}': {message}")]

@@ -37,12 +37,29 @@ pub fn fill_block(block: &FluidBlock, r: f64) -> Vec<Vec3> {
     points
 }
 
+/// The parts each edge of a box is divided into by its wall sampling: `round(L / r)`, at
+/// least 1.
+fn wall_divisions(container: &BoxSpec, r: f64) -> [usize; 3] {
+    [0, 1, 2].map(|a| (((container.max[a] - container.min[a]) / r).round() as usize).max(1))
+}
+
+/// How many points [`sample_box_walls`] gives, without making them: the grid's points less
+/// its interior ones.
+pub fn box_wall_count(container: &BoxSpec, r: f64) -> usize {
+    let [a, b, c] = wall_divisions(container, r);
+    let interior = (a - 1).saturating_mul(b - 1).saturating_mul(c - 1);
+    (a + 1)
+        .saturating_mul(b + 1)
+        .saturating_mul(c + 1)
+        .saturating_sub(interior)
+}
+
 /// Boundary particles on the six walls of a box: a regular grid on its surface whose spacing
 /// along each axis is the box edge divided into `round(L / r)` equal parts.
 pub fn sample_box_walls(container: &BoxSpec, r: f64) -> Vec<Vec3> {
     let min = Vec3::from(container.min);
     let size = Vec3::from(container.max) - min;
-    let n = [0, 1, 2].map(|a| ((size[a] / r).round() as usize).max(1));
+    let n = wall_divisions(container, r);
     let step = Vec3::new(
         size.x / n[0] as f64,
         size.y / n[1] as f64,
@@ -79,6 +96,8 @@ mod tests {
         let pts = sample_box_walls(&b, 0.05);
         // (21 * 11 * 6) lattice points minus the (19 * 9 * 4) interior ones.
         assert_eq!(pts.len(), 21 * 11 * 6 - 19 * 9 * 4);
+        assert_eq!(box_wall_count(&b, 0.05), pts.len());
+        assert_eq!(box_wall_count(&b, 0.3), sample_box_walls(&b, 0.3).len());
         let mut keys: Vec<[i64; 3]> = pts
             .iter()
             .map(|p| [0, 1, 2].map(|a| (p[a] * 1e6).round() as i64))

@@ -13,9 +13,9 @@ use pf_core::{
 
 use crate::error::SceneError;
 use crate::format::{
-    FormulationSpec, ObstacleSpec, RelaxationSpec, Scene, StopMeasureSpec, WallsSpec,
+    FluidBlock, FormulationSpec, ObstacleSpec, RelaxationSpec, Scene, StopMeasureSpec, WallsSpec,
 };
-use crate::generate::{fill_block, sample_box_walls};
+use crate::generate::{box_wall_count, fill_block, lattice_counts, sample_box_walls};
 use crate::mesh::TriangleMesh;
 use crate::procedural;
 use crate::sampling::poisson_disk;
@@ -109,9 +109,9 @@ pub fn resume(scene: &Scene, state: StartState) -> Result<Stepper, SceneError> {
         .into_iter()
         .map(|o| o as Arc<dyn Region>)
         .collect();
-    let stepper = Stepper::resume(scheme_of(scene), state).map_err(|source| SceneError::Setup {
+    let stepper = Stepper::resume(scheme_of(scene), state).map_err(|reason| SceneError::Setup {
         origin: scene.origin.clone(),
-        source,
+        reason,
     })?;
     Ok(stepper.with_obstacles(regions))
 }
@@ -120,6 +120,7 @@ impl World {
     /// Generates the particles of a validated scene; only what the scene holds is built.
     pub fn build(scene: &Scene) -> Result<Self, SceneError> {
         let r = scene.particle_radius;
+        check_memory(scene)?;
         let mut boundary = scene
             .container
             .as_ref()
@@ -130,9 +131,9 @@ impl World {
             boundary.extend(poisson_disk(&o.parts, r, 0x5eed + index as u64));
         }
         let (x, v) = fluid_particles(scene, &obstacles)?;
-        let fluid = Fluid::new(x, v).map_err(|source| SceneError::Setup {
+        let fluid = Fluid::new(x, v).map_err(|reason| SceneError::Setup {
             origin: scene.origin.clone(),
-            source,
+            reason,
         })?;
         Ok(Self {
             scheme: scheme_of(scene),
@@ -152,6 +153,20 @@ impl World {
             .collect();
         Ok(Stepper::new(self.scheme, self.fluid, self.boundary)?.with_obstacles(regions))
     }
+}
+
+/// Refuses a scene whose particles would not fit in the memory available, counted before any
+/// is made: every block's lattice (an obstacle only removes points) and listed point, and
+/// the container's walls (an obstacle's surface samples, made later, are not counted).
+fn check_memory(scene: &Scene) -> Result<(), SceneError> {
+    let r = scene.particle_radius;
+    let lattice = |b: &FluidBlock| lattice_counts(b, r).iter().product::<usize>();
+    let fluid = scene.fluid_blocks.iter().map(lattice).sum::<usize>() + scene.fluid_points.len();
+    let walls = scene.container.as_ref().map_or(0, |c| box_wall_count(c, r));
+    pf_core::memory_budget::check(fluid, walls).map_err(|reason| SceneError::Setup {
+        origin: scene.origin.clone(),
+        reason,
+    })
 }
 
 /// The fluid's positions and velocities: the blocks' lattice points clear of every obstacle

@@ -63,6 +63,14 @@ pub struct PerfRow {
     /// That peak per fluid particle (bytes).
     #[serde(with = "real::option")]
     pub bytes_per_fluid_particle: Option<f64>,
+    /// The peak the memory budget estimates before a run from its particle counts (MiB;
+    /// docs/design.md §6; none in reports written before it was recorded).
+    #[serde(
+        default,
+        with = "real::option",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub estimated_peak_mib: Option<f64>,
     /// This row's mean step against the same scene's 1-thread row.
     #[serde(with = "real::option")]
     pub speedup_vs_1_thread: Option<f64>,

@@ -119,3 +119,42 @@ fn an_unwritable_output_directory_is_a_one_line_error() {
         assert_eq!(e.trim().lines().count(), 1, "{e}");
     }
 }
+
+/// A scene too large for the memory left under a 6 GB address-space limit (a 1 x 0.5 x 1 m
+/// block at r = 1 mm: 62 million fluid particles) is refused before its particles are
+/// made, with exit code 1 and the figures, never an allocation failure's abort; and no
+/// result is written.
+#[test]
+fn a_scene_too_large_for_the_memory_is_refused_before_it_is_built() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.json");
+    std::fs::write(
+        &big,
+        r#"{"name": "big", "particle_radius": 0.001,
+            "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+            "fluid_blocks": [{"min": [0, 0, 0], "max": [1, 0.5, 1]}]}"#,
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    let command = format!(
+        "ulimit -v 6000000 && exec '{}' run '{}' --steps 1 --out '{}'",
+        env!("CARGO_BIN_EXE_pfbench"),
+        big.display(),
+        out.display()
+    );
+    let o = std::process::Command::new("sh")
+        .args(["-c", &command])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("big.json"), "{err}");
+    // 499 x 249 x 499 lattice points (round(L / 2r) - 1 per axis).
+    assert!(err.contains("62001249 fluid"), "{err}");
+    assert!(
+        err.contains("GiB left under the address-space limit"),
+        "{err}"
+    );
+    assert!(!out.join("summary.json").exists());
+}

@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+use pf_core::memory_budget::estimated_peak_bytes;
 use pf_solvers::Registry;
 
 use super::diff::{Keyed, Sides, match_rows, timing};
@@ -317,6 +318,10 @@ fn row_of(
         ns_per_particle_per_pass: local_global_ms * 1e6 / (args.passes as f64 * n),
         peak_rss_mib: peak,
         bytes_per_fluid_particle: peak.map(|m| m * 1024.0 * 1024.0 / n),
+        estimated_peak_mib: Some(
+            estimated_peak_bytes(first.fluid_particles, first.boundary_particles) as f64
+                / f64::from(1u32 << 20),
+        ),
         speedup_vs_1_thread: None,
         mean_ms_per_step_spread: Some(spread_of(&means)),
         machines: timed_on,

@@ -28,17 +28,17 @@ pub fn perf_markdown(report: &PerfReport) -> String {
     );
     let _ = writeln!(
         s,
-        "| scene | fluid | boundary | threads | ms/step (mean) | range over trials | median | CPU ms/step | steal | local+global | neighbour search | other | ms per extra pass | ns per particle per pass | peak RSS MiB | bytes per fluid particle | speed-up vs 1 thread |"
+        "| scene | fluid | boundary | threads | ms/step (mean) | range over trials | median | CPU ms/step | steal | local+global | neighbour search | other | ms per extra pass | ns per particle per pass | peak RSS MiB | estimate MiB | bytes per fluid particle | speed-up vs 1 thread |"
     );
     let _ = writeln!(
         s,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let opt = |v: Option<f64>, digits: usize| fixed(v, digits, "-");
     for r in &report.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.2} | {} | {:.2} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {:.2} | {} | {:.2} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {} | {} |",
             r.scene,
             r.fluid_particles,
             r.boundary_particles,
@@ -57,6 +57,7 @@ pub fn perf_markdown(report: &PerfReport) -> String {
             opt(r.ms_per_extra_pass, 2),
             r.ns_per_particle_per_pass,
             opt(r.peak_rss_mib, 1),
+            opt(r.estimated_peak_mib, 1),
             opt(r.bytes_per_fluid_particle, 0),
             opt(r.speedup_vs_1_thread, 2)
         );
