@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use crate::WorkCount;
 use crate::activity::{Activity, Proof, Reference};
+use crate::buffers::resize_near;
 use crate::density::DensitySum;
 #[cfg(test)]
 use crate::neighbours::Csr;
@@ -255,7 +256,7 @@ impl ConstraintSet<'_> {
         };
         let volume = self.mass / self.rest_density;
         let base = moves.len();
-        moves.resize(base + fluid.len(), Vec3::zeros());
+        resize_near(moves, base + fluid.len(), Vec3::zeros());
         work.moves_written += fluid.len() as u64;
         let disp = &mut moves[base..];
         grad.resize(fluid.len(), Vec3::zeros());

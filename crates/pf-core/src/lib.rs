@@ -5,6 +5,7 @@
 //! water-height gauges.
 
 pub mod activity;
+mod buffers;
 pub mod constraint;
 pub mod cpu_time;
 pub mod density;

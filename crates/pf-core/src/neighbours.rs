@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
+use crate::buffers::resize_near;
 use crate::grid::{CellIndex, GridGeometry};
 use crate::morton::cell_ranks;
 use crate::particles::permute;
@@ -156,8 +157,8 @@ impl Neighbours {
             (*lower, total) = (total, total + *lower + upper);
             fluid.offsets.push(total);
         }
-        fluid.indices.resize(total as usize, 0);
-        mirror.resize(total as usize, 0);
+        resize_near(&mut fluid.indices, total as usize, 0);
+        resize_near(mirror, total as usize, 0);
         let upper_rows = chunks
             .iter()
             .flat_map(|c| row_slices(&c.counts, &c.indices));
@@ -422,7 +423,7 @@ fn push_within(
     let before = list.len();
     let tails = || runs.iter().map(|r| r.start.max(from).min(r.end)..r.end);
     let candidates: usize = tails().map(|r| r.len()).sum();
-    list.resize(before + candidates, 0);
+    resize_near(list, before + candidates, 0);
     let mut end = before;
     for run in tails() {
         for (j, q) in (run.start..).zip(&points[run]) {
@@ -462,7 +463,7 @@ fn concatenate(chunks: &[Rows], out: &mut Csr) {
         out.offsets.push(last + count);
     }
     let total = *out.offsets.last().unwrap_or(&0) as usize;
-    out.indices.resize(total, 0);
+    resize_near(&mut out.indices, total, 0);
     let mut parts = Vec::with_capacity(chunks.len());
     let mut rest = out.indices.as_mut_slice();
     for chunk in chunks {

@@ -387,7 +387,8 @@ impl Stepper {
         let mut timers = StageTimers::default();
         timers.other.time(|| self.prepare_targets(h));
         timers.neighbour.time(|| self.find_neighbours())?;
-        timers.other.time(|| self.start_iterates());
+        let accelerated = solver.accelerator().is_some();
+        timers.other.time(|| self.start_iterates(accelerated));
         let (prepared, outcome) = self.outer_loop(h, solver, &mut timers, observe);
         let outcome = outcome?;
         let end = timers.other.time(|| self.finish(h));
@@ -578,10 +579,17 @@ impl Stepper {
         permute(&mut w.positions, order, &mut w.next);
     }
 
-    /// The start iterates `X(0) = X(-1) = s`, as displacements from `x`.
-    fn start_iterates(&mut self) {
+    /// The start iterates `X(0) = X(-1) = s`, as displacements from `x`; `X(-1)` only for an
+    /// accelerator, the one reader of the previous iterate (without one, the buffer is not
+    /// kept: 24 bytes per particle less).
+    fn start_iterates(&mut self, accelerated: bool) {
         let w = &mut self.work;
-        for buffer in [&mut w.previous, &mut w.current, &mut w.next, &mut w.rhs] {
+        if !accelerated {
+            w.previous = Vec::new();
+        }
+        let previous = accelerated.then_some(&mut w.previous);
+        let buffers = [&mut w.current, &mut w.next, &mut w.rhs].into_iter();
+        for buffer in buffers.chain(previous) {
             buffer.clear();
             buffer.extend_from_slice(&w.target);
         }
@@ -833,8 +841,9 @@ impl OuterIteration<'_> {
             .max_correction
             .map(|b| b * self.scheme.spacing());
         let mut bounded = bound.map_or(0, |b| bound_corrections(&w.target, &mut w.next, b));
+        let has_accelerator = accelerator.is_some();
         let residual = self.scheme.stop.measure == StopMeasure::Residual && tolerance > 0.0;
-        let plain = (residual && accelerator.is_some())
+        let plain = (residual && has_accelerator)
             .then(|| max_and_finite(n, |j| (w.next[j] - w.current[j]).norm()));
         let settled = plain.is_some_and(|(r, finite)| finite && r < tolerance);
         let accelerated = !settled && accelerator.is_some();
@@ -846,7 +855,9 @@ impl OuterIteration<'_> {
         }
         let (current, next) = (&w.current, &w.next);
         let (increment, finite) = max_and_finite(n, |j| (next[j] - current[j]).norm());
-        std::mem::swap(&mut w.previous, &mut w.current);
+        if has_accelerator {
+            std::mem::swap(&mut w.previous, &mut w.current);
+        }
         std::mem::swap(&mut w.current, &mut w.next);
         let (change, plain_finite) = plain.unwrap_or((increment, finite));
         Advance {
