@@ -1,27 +1,29 @@
 #!/usr/bin/env bash
 # The committed work-precision result (results/precision/): a bank of start states of the
-# 30k dam break at 0.15, 0.5 and 1.0 s (the first impact, the wave at the far wall, the
-# splash), then one step from every state with ten solvers under both relaxations, every
-# outer iteration measured, 3 interleaved trials; then a second sitting of one trial, to
-# see whether the ranking holds. Resumable: run it again after an interruption and it goes
-# on with the cases not done (cases made by another build are run again).
+# 30k dam break at the bank's eight default times (0.05 to 2.0 s: calm fall, first impact,
+# the wave at the far wall, splash, settling), then one step from every state with ten
+# solvers under both relaxations, every outer iteration measured, 3 interleaved trials;
+# then a second sitting of one trial, to see whether the ranking holds. Resumable: run it
+# again after an interruption and it goes on with the cases not done (cases made by
+# another build are run again).
 #
 # The state files (bank_*/cases/*/states/*.state) and the measured cases' full curves are
 # not committed; this script regenerates them, and bank.json's hashes tell whether the
 # states came out the same.
 #
 # Environment: SIZES (default "30k"; "30k 88k" adds the 88k dam break), FORMULATIONS
-# (default "selection"), BANK_TIMES (default "0.15,0.5,1.0"), REPEAT (default 3), SOLVERS,
-# SITTING2 (default 1: the second sitting; 0: none), STUDIES (default 0; 1: the side
-# studies below), PFBENCH (the binary). The committed result: the defaults, then
-# SIZES=88k BANK_TIMES=0.15,0.5, then STUDIES=1 SITTING2=0.
+# (default "selection"), BANK_TIMES (default: the bank's eight), REPEAT (default 3),
+# SOLVERS, SITTING2 (default 1: the second sitting; 0: none), STUDIES (default 0; 1: the
+# side studies below), LARGE (default 0; 1: the 128k double dam break and the 298k
+# obstacle scene, below), PFBENCH (the binary). The committed result: the defaults, then
+# SIZES=88k BANK_TIMES=0.15,0.5, then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
 [ -x "$PFBENCH" ] || cargo build --release -p pf-bench
-SIZES=${SIZES:-30k}
+SIZES=${SIZES-30k}
 FORMULATIONS=${FORMULATIONS:-selection}
-BANK_TIMES=${BANK_TIMES:-0.15,0.5,1.0}
+BANK_TIMES=${BANK_TIMES:-}
 REPEAT=${REPEAT:-3}
 SITTING2=${SITTING2:-1}
 # The Table 1 solvers, the sweep's best rho at 30k (results/accelerators/rho_dam_break_30k)
@@ -33,8 +35,8 @@ precision() { # precision BANK OUT FORMULATION REPEAT
 }
 for size in $SIZES; do
   bank=results/precision/bank_$size
-  "$PFBENCH" bank "bench-scenes/dam_break_$size.json" --times "$BANK_TIMES" --out "$bank" \
-    --resume --quiet
+  "$PFBENCH" bank "bench-scenes/dam_break_$size.json" ${BANK_TIMES:+--times "$BANK_TIMES"} \
+    --out "$bank" --resume --quiet
   for formulation in ${FORMULATIONS//,/ }; do
     out=results/precision/dam_break_${size}_$formulation
     precision "$bank" "$out" "$formulation" "$REPEAT"
@@ -57,10 +59,22 @@ if [ "${STUDIES:-0}" = 1 ]; then
     --solvers jacobi-1,cg-1,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson --repeat 1 \
     --out results/precision/dam_break_30k_selection_damped --resume --quiet
 fi
+# The large scenes (LARGE=1): four states each (0.05 to 0.5 s), seven solvers, 1 trial (CPU
+# time and counted work carry their ranking).
+if [ "${LARGE:-0}" = 1 ]; then
+  large=jacobi-1,cg-1,ldlt,chebyshev,chebyshev:rho=0.89,chebyshev:rho=adaptive,jacobi-1+anderson
+  for pair in "128k double_dam_break_128k" "298k obstacle_298k"; do
+    set -- $pair
+    "$PFBENCH" bank "bench-scenes/$2.json" --times 0.05,0.15,0.3,0.5 \
+      --out "results/precision/bank_$1" --resume --quiet
+    "$PFBENCH" precision "results/precision/bank_$1" --relaxations none,neighbor_count \
+      --solvers "$large" --repeat 1 --out "results/precision/$2_selection" --resume --quiet
+  done
+fi
 # The pages without links to the uncommitted cases: each page is written with its cases
 # moved out of the result directory, and moved back.
 aside=$(mktemp -d)
-for dir in results/precision/dam_break_*/; do
+for dir in results/precision/*_selection*/ results/precision/*_centered/; do
   dir=${dir%/}
   mv "$dir/cases" "$aside/cases"
   "$PFBENCH" report "$dir" > /dev/null

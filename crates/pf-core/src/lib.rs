@@ -42,7 +42,7 @@ pub use parallel::{deterministic_sum, max_and_finite};
 pub use particles::{Aabb, Boundary, Fluid, Region};
 pub use phase_cost::{PhaseCost, StepCosts, StepShape};
 pub use scheme::{Scheme, StopMeasure, StopRule, TimeStepControl};
-pub use setup::SetupError;
+pub use setup::{SetupError, TooManyPairs};
 pub use solver::{
     Accelerator, GlobalSolver, InnerStats, PrepareContext, PrepareStats, SolveError, Solver,
 };

@@ -94,6 +94,10 @@ pub struct Scheme {
     /// `|v_j| <= |s_j - x_j| / h + g d / h`, as `g` (docs/design.md eq. 2.18c); the rest of the
     /// correction moves it without velocity. None: unbounded (the paper's method).
     pub max_speed_gain: Option<f64>,
+    /// The volume each fluid particle stands for (m^3): none for the lattice convention's
+    /// `0.8 d^3` (docs/design.md eq. 2.1), else the fluid blocks' volume over their particles
+    /// (the `volume` convention, eq. 2.1a).
+    pub particle_volume: Option<f64>,
 }
 
 impl Scheme {
@@ -107,9 +111,11 @@ impl Scheme {
         4.0 * self.particle_radius
     }
 
-    /// Fluid particle mass `m = rho0 * 0.8 d^3` (docs/design.md §2.1).
+    /// Fluid particle mass `m = rho0 V`, `V = 0.8 d^3` or the particle volume of the `volume`
+    /// convention (docs/design.md eqs. 2.1, 2.1a).
     pub fn particle_mass(&self) -> f64 {
-        self.rest_density * 0.8 * self.spacing().powi(3)
+        let volume = self.particle_volume.unwrap_or(0.8 * self.spacing().powi(3));
+        self.rest_density * volume
     }
 
     /// Checks every parameter against its range (a hand-built scheme with, say, zero
@@ -127,6 +133,9 @@ impl Scheme {
         }
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(out_of_range("gravity", self.gravity.as_slice(), FINITE));
+        }
+        if let Some(v) = self.particle_volume {
+            positive("particle_volume", v)?;
         }
         positive("stiffness", self.stiffness)?;
         let p = &self.projection;

@@ -310,6 +310,26 @@ impl Stepper {
         &self.work.density
     }
 
+    /// The densities (eq. 2.4) at the fluid's present positions, in its memory order, from
+    /// a neighbour search of their own (a start state's, before any step); the search's
+    /// refusal if the lists would be too long.
+    pub fn densities_now(&self) -> Result<Vec<f64>, TooManyPairs> {
+        let mut search = self.search.clone();
+        let mut x = self.fluid.x.clone();
+        let order = search.sort_fluid(&x).to_vec();
+        permute(&mut x, &order, &mut Vec::new());
+        let mut nb = Neighbours::default();
+        search.search(&x, &self.boundary.x, &mut nb)?;
+        let (mass, b) = (self.scheme.particle_mass(), &self.boundary);
+        let mut sorted = Vec::new();
+        densities(&x, mass, &nb, &b.x, &b.psi, &self.kernel, &mut sorted);
+        let mut out = vec![0.0; sorted.len()];
+        for (&slot, rho) in order.iter().zip(sorted) {
+            out[slot as usize] = rho;
+        }
+        Ok(out)
+    }
+
     /// The parameters.
     pub fn scheme(&self) -> &Scheme {
         &self.scheme

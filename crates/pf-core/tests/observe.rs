@@ -33,6 +33,7 @@ fn stepper(updates: usize) -> Stepper {
         walls: Walls::Pass,
         max_correction: None,
         max_speed_gain: None,
+        particle_volume: None,
     };
     let n = 9;
     let mut rng = pf_core::random::Sequence::new(7);

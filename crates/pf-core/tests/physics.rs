@@ -26,6 +26,7 @@ fn scheme(gravity: f64, relaxation: Relaxation, stop: StopRule) -> Scheme {
         walls: Walls::Collide,
         max_correction: None,
         max_speed_gain: None,
+        particle_volume: None,
     }
 }
 

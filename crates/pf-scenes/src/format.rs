@@ -73,6 +73,11 @@ pub struct Scene {
     /// What the container's walls do to fluid that one step carried through them.
     #[serde(default)]
     pub walls: WallsSpec,
+    /// How the fluid blocks' particles are placed and weighed (docs/design.md §4): `lattice`
+    /// (the default, the paper's and SPlisHSPlasH's) or `volume` (the fluid at rest fills its
+    /// blocks with their volume's mass).
+    #[serde(default, skip_serializing_if = "MassSpec::is_lattice")]
+    pub mass: MassSpec,
     /// Fluid blocks, each filled with a cubic lattice.
     #[serde(default)]
     pub fluid_blocks: Vec<FluidBlock>,
@@ -226,6 +231,27 @@ impl FormulationSpec {
             FormulationSpec::Selection => "selection",
             FormulationSpec::Centered => "centered",
         }
+    }
+}
+
+/// How a scene's fluid blocks are sampled and what their particles weigh (docs/design.md §2.1,
+/// §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MassSpec {
+    /// A lattice of spacing `d` starting one spacing in from each block's `min`, each particle
+    /// `0.8 rho0 d^3` (eq. 2.1): SPlisHSPlasH's convention, the paper's scenes.
+    #[default]
+    Lattice,
+    /// Cells of about `d` that tile each block to its faces, a particle at each cell's centre,
+    /// each particle the blocks' volume over their particles times `rho0` (eq. 2.1a).
+    Volume,
+}
+
+impl MassSpec {
+    /// Whether this is the default, `lattice` (left out of a written scene).
+    pub fn is_lattice(&self) -> bool {
+        *self == MassSpec::Lattice
     }
 }
 

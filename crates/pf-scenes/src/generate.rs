@@ -37,6 +37,50 @@ pub fn fill_block(block: &FluidBlock, r: f64) -> Vec<Vec3> {
     points
 }
 
+/// Cells per axis of a block under the `volume` convention: `round(L / s)`, at least 1, with
+/// `s = spacing * 2r` (docs/design.md §4).
+pub fn volume_cells(block: &FluidBlock, r: f64) -> [usize; 3] {
+    let s = block.spacing * 2.0 * r;
+    [0, 1, 2].map(|a| (((block.max[a] - block.min[a]) / s).round() as usize).max(1))
+}
+
+/// The cells of a block under `volume`: their sizes, which tile it to its faces.
+fn cell_sizes(block: &FluidBlock, r: f64) -> Vec3 {
+    let n = volume_cells(block, r);
+    Vec3::from_fn(|a, _| (block.max[a] - block.min[a]) / n[a] as f64)
+}
+
+/// The cell centres of a block under `volume`, x fastest (docs/design.md §4).
+pub fn tile_block(block: &FluidBlock, r: f64) -> Vec<Vec3> {
+    let [nx, ny, nz] = volume_cells(block, r);
+    let size = cell_sizes(block, r);
+    let min = Vec3::from(block.min);
+    let mut points = Vec::with_capacity(nx * ny * nz);
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let centre = Vec3::new(i as f64, j as f64, k as f64).add_scalar(0.5);
+                points.push(min + centre.component_mul(&size));
+            }
+        }
+    }
+    points
+}
+
+/// The volume each particle of a `volume` scene stands for: the blocks' volume over their
+/// cells (m^3, docs/design.md eq. 2.1a); none without blocks.
+pub fn volume_per_particle(blocks: &[FluidBlock], r: f64) -> Option<f64> {
+    let cells: usize = blocks
+        .iter()
+        .map(|b| volume_cells(b, r).iter().product::<usize>())
+        .sum();
+    let volume: f64 = blocks
+        .iter()
+        .map(|b| (0..3).map(|a| b.max[a] - b.min[a]).product::<f64>())
+        .sum();
+    (cells > 0).then(|| volume / cells as f64)
+}
+
 /// The parts each edge of a box is divided into by its wall sampling: `round(L / r)`, at
 /// least 1.
 fn wall_divisions(container: &BoxSpec, r: f64) -> [usize; 3] {

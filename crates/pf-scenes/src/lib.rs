@@ -9,11 +9,13 @@ pub mod mesh;
 pub mod procedural;
 pub mod sampling;
 pub mod solid;
+pub mod start_fluid;
 pub mod validate;
 pub mod world;
 
 pub use error::SceneError;
 pub use format::Scene;
+pub use start_fluid::{StartFluid, start_fluid};
 pub use world::World;
 
 use std::path::Path;

@@ -197,7 +197,7 @@ fn validate_blocks(scene: &Scene) -> Result<(), Invalid> {
             );
         }
         let counts = lattice_counts(block, scene.particle_radius);
-        if counts.contains(&0) {
+        if scene.mass.is_lattice() && counts.contains(&0) {
             return fail(
                 field,
                 format!(

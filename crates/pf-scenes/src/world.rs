@@ -13,9 +13,13 @@ use pf_core::{
 
 use crate::error::SceneError;
 use crate::format::{
-    FluidBlock, FormulationSpec, ObstacleSpec, RelaxationSpec, Scene, StopMeasureSpec, WallsSpec,
+    FluidBlock, FormulationSpec, MassSpec, ObstacleSpec, RelaxationSpec, Scene, StopMeasureSpec,
+    WallsSpec,
 };
-use crate::generate::{box_wall_count, fill_block, lattice_counts, sample_box_walls};
+use crate::generate::{
+    box_wall_count, fill_block, lattice_counts, sample_box_walls, tile_block, volume_cells,
+    volume_per_particle,
+};
 use crate::mesh::TriangleMesh;
 use crate::procedural;
 use crate::sampling::poisson_disk;
@@ -160,7 +164,10 @@ impl World {
 /// the container's walls (an obstacle's surface samples, made later, are not counted).
 fn check_memory(scene: &Scene) -> Result<(), SceneError> {
     let r = scene.particle_radius;
-    let lattice = |b: &FluidBlock| lattice_counts(b, r).iter().product::<usize>();
+    let lattice = |b: &FluidBlock| match scene.mass {
+        MassSpec::Lattice => lattice_counts(b, r).iter().product::<usize>(),
+        MassSpec::Volume => volume_cells(b, r).iter().product::<usize>(),
+    };
     let fluid = scene.fluid_blocks.iter().map(lattice).sum::<usize>() + scene.fluid_points.len();
     let walls = scene.container.as_ref().map_or(0, |c| box_wall_count(c, r));
     pf_core::memory_budget::check(fluid, walls).map_err(|reason| SceneError::Setup {
@@ -189,7 +196,10 @@ fn fluid_particles(
     };
     let (mut x, mut v) = (Vec::new(), Vec::new());
     for (k, block) in scene.fluid_blocks.iter().enumerate() {
-        let lattice = fill_block(block, r);
+        let lattice = match scene.mass {
+            MassSpec::Lattice => fill_block(block, r),
+            MassSpec::Volume => tile_block(block, r),
+        };
         for (j, o) in obstacles.iter().enumerate() {
             let inside = lattice.iter().filter(|p| o.inside(p)).count();
             if inside > 0 {
@@ -265,6 +275,10 @@ pub fn scheme_of(scene: &Scene) -> Scheme {
             .map(|c| Aabb::new(Vec3::from(c.min), Vec3::from(c.max))),
         max_correction: scene.max_correction,
         max_speed_gain: scene.max_speed_gain,
+        particle_volume: match scene.mass {
+            MassSpec::Lattice => None,
+            MassSpec::Volume => volume_per_particle(&scene.fluid_blocks, scene.particle_radius),
+        },
         walls: match scene.walls {
             WallsSpec::Collide => Walls::Collide,
             WallsSpec::Pass => Walls::Pass,

@@ -119,6 +119,20 @@ pub enum TaskOutput {
     },
 }
 
+/// The fluid at the start of a run from a scene (docs/design.md §4's mass conventions).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FluidStart {
+    /// Total fluid mass (kg).
+    #[serde(with = "real")]
+    pub mass_kg: f64,
+    /// The mean density over the particles at least the kernel support inside their block
+    /// on every side, over `rho0`; none without any.
+    #[serde(with = "real::option")]
+    pub interior_density: Option<f64>,
+    /// How many particles that mean is over.
+    pub interior_particles: usize,
+}
+
 /// `summary.json` of a case (and of `pfbench run`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CaseSummary {
@@ -153,6 +167,10 @@ pub struct CaseSummary {
     /// Building the start state (s).
     #[serde(with = "real")]
     pub build_s: f64,
+    /// The fluid at the start, for a run from a scene (none from a saved state, and in
+    /// summaries written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fluid_start: Option<FluidStart>,
     /// The figures of the steps done.
     pub figures: RunFigures,
     /// Peak resident memory of the process (MiB), when the case had a process of its own.

@@ -25,7 +25,7 @@ mod validation;
 /// The version written into every report, summary and plan; readers accept it and older.
 pub const SCHEMA_VERSION: u32 = 1;
 
-pub use case::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
+pub use case::{CaseSummary, FluidStart, IteratePoint, SolverInfo, TaskOutput};
 pub use compare::{
     BlowUp, Bounds, CompareReport, Phase, Ranking, ReferenceConvergence, RunResult, SceneResult,
     StepSeries, Timing,

@@ -35,6 +35,16 @@ fn run_writes_steps_csv_and_summary_that_agree() {
     assert_eq!(summary["metadata"]["threads"], 2);
     assert_eq!(summary["solver"]["backend"], "diagonal");
     assert_eq!(summary["scene"]["time_step"]["fixed"], 0.002);
+    // The lattice convention's fluid: 5,000 particles of 0.8 rho0 d^3 (d = 0.05 m), and
+    // 0.8 rho0 inside its block.
+    let start = &summary["fluid_start"];
+    let mass = 5000.0 * 0.8 * 1000.0 * 0.05f64.powi(3);
+    assert!(
+        (start["mass_kg"].as_f64().unwrap() / mass - 1.0).abs() < 1e-12,
+        "{start}"
+    );
+    let interior = start["interior_density"].as_f64().unwrap();
+    assert!((interior - 0.8).abs() < 0.01, "{start}");
     let figures = &summary["figures"];
     assert_eq!(figures["steps"], 4);
     let outer: f64 = rows

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use pf_core::{Solver, Stepper, StopRule, Vec3};
-use pf_scenes::World;
+use pf_scenes::{World, start_fluid};
 
 use super::bank_log::BankLog;
 use super::gauge_log::GaugeLog;
@@ -27,7 +27,7 @@ use pf_schema::SCHEMA_VERSION;
 use pf_schema::StepRow;
 use pf_schema::StepsCsv;
 use pf_schema::{Case, SceneSource, Stop, Task};
-use pf_schema::{CaseSummary, IteratePoint, SolverInfo, TaskOutput};
+use pf_schema::{CaseSummary, FluidStart, IteratePoint, SolverInfo, TaskOutput};
 use pf_schema::{MachineState, Metadata, peak_rss_mib};
 use pf_schema::{read_positions, read_state, write_positions};
 
@@ -65,6 +65,8 @@ struct Start {
     scene_file: Option<String>,
     build_s: f64,
     stop: StopRule,
+    /// The fluid at the start, for a case from a scene.
+    fluid_start: Option<FluidStart>,
 }
 
 fn stop_rule(stop: Stop, scene: StopRule) -> StopRule {
@@ -99,15 +101,26 @@ fn start(case: &Case, env: &Env) -> Result<Start> {
             env.pool.install(|| world.into_stepper())?
         }
     };
+    let build_s = built.elapsed().as_secs_f64();
     let stop = stop_rule(case.stop, stepper.scheme().stop);
     stepper.set_stop(stop)?;
+    // A search refused here fails the first step, with its reason.
+    let fluid_start = match &case.scene {
+        SceneSource::State(_) => None,
+        _ => env.pool.install(|| start_fluid(&scene, &stepper)).ok(),
+    };
     Ok(Start {
         stepper,
         scene_json: serde_json::to_value(scene.resolved()).context("cannot record the scene")?,
         scene_name: scene.name.clone(),
         scene_file,
-        build_s: built.elapsed().as_secs_f64(),
+        build_s,
         stop,
+        fluid_start: fluid_start.map(|f| FluidStart {
+            mass_kg: f.mass_kg,
+            interior_density: f.interior_density,
+            interior_particles: f.interior_particles,
+        }),
     })
 }
 
@@ -412,6 +425,7 @@ fn summary(
         boundary_particles: start.stepper.boundary().len(),
         spacing_m: start.stepper.scheme().spacing(),
         build_s: start.build_s,
+        fluid_start: start.fluid_start,
         figures: RunFigures::of(rows, case.warmup),
         peak_rss_mib: env.own_process.then(peak_rss_mib).flatten(),
         metadata: Metadata::collect(env.pool.current_num_threads()),
@@ -438,6 +452,7 @@ pub(crate) fn failed_summary(case: &Case, why: String, threads: usize) -> CaseSu
         boundary_particles: 0,
         spacing_m: f64::NAN,
         build_s: 0.0,
+        fluid_start: None,
         figures: RunFigures::of(&[], case.warmup),
         peak_rss_mib: None,
         metadata: Metadata::collect(threads),

@@ -16,6 +16,21 @@ pub fn run_text(s: &CaseSummary, dir: &Path) -> String {
         "  particles: {} fluid, {} boundary; {} steps, {:.4} s simulated",
         s.fluid_particles, s.boundary_particles, f.steps, f.simulated_time_s
     );
+    if let Some(start) = &s.fluid_start {
+        let interior = start
+            .interior_density
+            .map_or("no interior particle".into(), |rho| {
+                format!(
+                    "interior density {:.4} rho0 over {} particles",
+                    rho, start.interior_particles
+                )
+            });
+        let _ = writeln!(
+            t,
+            "  fluid at the start: {:.2} kg, {interior}",
+            start.mass_kg
+        );
+    }
     let _ = writeln!(
         t,
         "  ms per step: mean {:.2}, median {:.2} (without {} warm-up steps); {:.0} ms per simulated s",
