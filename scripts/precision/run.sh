@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The committed work-precision result (results/precision/): a bank of start states of the
-# 30k dam break at the bank's eight default times (0.05 to 2.0 s: calm fall, first impact,
-# the wave at the far wall, splash, settling), then one step from every state with ten
+# The work-precision result (results/precision/): a bank of start states of the 30k dam
+# break at the bank's eight default times (0.05 to 2.0 s: calm fall, first impact, the wave
+# at the far wall, splash, settling), then one step from every state with ten
 # solvers under both relaxations, every outer iteration measured, 3 interleaved trials;
 # then a second sitting of one trial, to see whether the ranking holds. Resumable: run it
 # again after an interruption and it goes on with the cases not done (cases made by
@@ -15,8 +15,9 @@
 # (default "selection"), BANK_TIMES (default: the bank's eight), REPEAT (default 3),
 # SOLVERS, SITTING2 (default 1: the second sitting; 0: none), STUDIES (default 0; 1: the
 # side studies below), LARGE (default 0; 1: the 128k double dam break and the 298k
-# obstacle scene, below), PFBENCH (the binary). The committed result: the defaults, then
-# SIZES=88k BANK_TIMES=0.15,0.5, then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0.
+# obstacle scene, below), PFBENCH (the binary). The committed result: BANK_TIMES=0.15,0.5,1.0
+# (three of the 30k dam break's states), then SIZES=88k BANK_TIMES=0.15,0.5, then STUDIES=1
+# SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k scene; the 298k one is not committed).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
