@@ -11,6 +11,7 @@ pub mod sampling;
 pub mod solid;
 pub mod start_fluid;
 pub mod validate;
+pub mod wall_standoff;
 pub mod world;
 
 pub use error::SceneError;

@@ -13,8 +13,8 @@ use pf_core::{
 
 use crate::error::SceneError;
 use crate::format::{
-    FluidBlock, FormulationSpec, MassSpec, ObstacleSpec, RelaxationSpec, Scene, StopMeasureSpec,
-    WallsSpec,
+    BoxSpec, FluidBlock, FormulationSpec, MassSpec, ObstacleSpec, RelaxationSpec, Scene,
+    StopMeasureSpec, WallsSpec,
 };
 use crate::generate::{
     box_wall_count, fill_block, lattice_counts, sample_box_walls, tile_block, volume_cells,
@@ -24,6 +24,7 @@ use crate::mesh::TriangleMesh;
 use crate::procedural;
 use crate::sampling::poisson_disk;
 use crate::solid::{Obstacle, Solid};
+use crate::wall_standoff::wall_standoff;
 
 /// A built scene: particles, obstacles and parameters.
 #[derive(Clone, Debug)]
@@ -125,10 +126,8 @@ impl World {
     pub fn build(scene: &Scene) -> Result<Self, SceneError> {
         let r = scene.particle_radius;
         check_memory(scene)?;
-        let mut boundary = scene
-            .container
-            .as_ref()
-            .map(|c| sample_box_walls(c, r))
+        let mut boundary = wall_box(scene)
+            .map(|c| sample_box_walls(&c, r))
             .unwrap_or_default();
         let obstacles = obstacle_solids(scene)?;
         for (index, o) in obstacles.iter().enumerate() {
@@ -159,6 +158,20 @@ impl World {
     }
 }
 
+/// The box whose faces the wall layer samples: the container, or under `volume` the container
+/// grown by the wall standoff on every side (eq. 2.1b), so that its faces bound the water.
+fn wall_box(scene: &Scene) -> Option<BoxSpec> {
+    let c = scene.container?;
+    let grow = match scene.mass {
+        MassSpec::Lattice => 0.0,
+        MassSpec::Volume => wall_standoff(scene.particle_radius),
+    };
+    Some(BoxSpec {
+        min: c.min.map(|v| v - grow),
+        max: c.max.map(|v| v + grow),
+    })
+}
+
 /// Refuses a scene whose particles would not fit in the memory available, counted before any
 /// is made: every block's lattice (an obstacle only removes points) and listed point, and
 /// the container's walls (an obstacle's surface samples, made later, are not counted).
@@ -169,7 +182,7 @@ fn check_memory(scene: &Scene) -> Result<(), SceneError> {
         MassSpec::Volume => volume_cells(b, r).iter().product::<usize>(),
     };
     let fluid = scene.fluid_blocks.iter().map(lattice).sum::<usize>() + scene.fluid_points.len();
-    let walls = scene.container.as_ref().map_or(0, |c| box_wall_count(c, r));
+    let walls = wall_box(scene).map_or(0, |c| box_wall_count(&c, r));
     pf_core::memory_budget::check(fluid, walls).map_err(|reason| SceneError::Setup {
         origin: scene.origin.clone(),
         reason,

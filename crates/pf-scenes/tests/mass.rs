@@ -49,3 +49,40 @@ fn the_lattice_convention_starts_lighter_and_below_rest_density() {
     assert!((rho - 0.8).abs() < 0.01, "{start:?}");
     assert!(start.mass_kg < 0.8 * volume, "{start:?}");
 }
+
+/// The mean density (over rho0) at the start of the floor layer (the particles below 3r,
+/// at r under `volume` and 2r under `lattice`) at least a support from the block's sides.
+fn floor_layer_density(r: f64, mass: &str) -> f64 {
+    let s = parse(&scene(r, mass), "block.json").unwrap();
+    let stepper = World::build(&s).unwrap().into_stepper().unwrap();
+    let rho = stepper.densities_now().unwrap();
+    let h = 4.0 * r;
+    let floor: Vec<f64> = stepper
+        .fluid()
+        .positions()
+        .iter()
+        .zip(&rho)
+        .filter(|(p, _)| p.y < 3.0 * r)
+        .filter(|(p, _)| p.x > h && p.x < 0.62 - h && p.z > h && p.z < 0.53 - h)
+        .map(|(_, rho)| rho / 1000.0)
+        .collect();
+    assert!(floor.len() > 10, "r {r}: {} floor particles", floor.len());
+    floor.iter().sum::<f64>() / floor.len() as f64
+}
+
+#[test]
+fn under_volume_the_layer_along_a_wall_starts_at_rest_density_too() {
+    // The wall layer stands off the container's faces (docs/design.md eq. 2.1b); in the
+    // faces it would give this layer 1.55 rho0.
+    for r in [0.015, 0.02, 0.03] {
+        let rho = floor_layer_density(r, "volume");
+        assert!((rho - 1.0).abs() < 0.01, "r {r}: floor layer at {rho} rho0");
+    }
+    // The lattice convention's walls stay in the faces: its first layer, a whole spacing up,
+    // starts below its interior's 0.8 rho0 plus the wall's share.
+    let lattice = floor_layer_density(0.02, "lattice");
+    assert!(
+        (lattice - 0.894).abs() < 0.01,
+        "lattice floor layer at {lattice}"
+    );
+}

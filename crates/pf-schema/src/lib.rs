@@ -61,4 +61,6 @@ pub use stability::{
 pub use status::{RunStatus, StepOutcome};
 pub use steps::StepRow;
 pub use sweep::{SweepBest, SweepPoint, SweepReport, TuneReport};
-pub use validation::{GaugeError, MeasuredGauge, ObservedOrder, ValidationReport, ValidationRun};
+pub use validation::{
+    GaugeError, MeasuredGauge, ObservedOrder, SolutionOrder, ValidationReport, ValidationRun,
+};

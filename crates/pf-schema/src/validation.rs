@@ -89,6 +89,33 @@ pub struct ObservedOrder {
     pub order: Option<f64>,
 }
 
+/// A solver's solutions at three successive radii against each other at one gauge: how fast
+/// they approach their limit and where that limit lies (docs/design.md eq. 5.10a, 5.10b).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolutionOrder {
+    /// The solver spec.
+    pub solver: String,
+    /// The gauge's name.
+    pub gauge: String,
+    /// The three radii, coarsest first (m).
+    #[serde(with = "real::vec")]
+    pub radii: Vec<f64>,
+    /// The RMS differences of the heights at the first and second radius, and at the second
+    /// and third, over the compared time (m).
+    #[serde(with = "real::vec")]
+    pub differences_m: Vec<f64>,
+    /// The order `p` of `h_r = h + C r^p` the two differences give; none unless they shrink.
+    #[serde(with = "real::option")]
+    pub order: Option<f64>,
+    /// The heights extrapolated to radius 0 from the two finer radii at that order, at the
+    /// report's `sample_times` (m; empty without an order).
+    #[serde(with = "real::vec")]
+    pub extrapolated: Vec<f64>,
+    /// The extrapolated heights' RMS difference from the record (m).
+    #[serde(with = "real::option")]
+    pub extrapolated_rms_m: Option<f64>,
+}
+
 /// `validate.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ValidationReport {
@@ -115,4 +142,8 @@ pub struct ValidationReport {
     pub runs: Vec<ValidationRun>,
     /// The resolution study: per solver and gauge (empty with one radius).
     pub orders: Vec<ObservedOrder>,
+    /// The solutions against each other: per solver, gauge and three successive radii
+    /// (empty with fewer than three radii).
+    #[serde(default)]
+    pub richardson: Vec<SolutionOrder>,
 }

@@ -1,6 +1,7 @@
 //! How a simulated water-height record is compared with an experiment's (docs/design.md
 //! §5.10): the RMS difference over the experiment's samples, the arrival time of the first
-//! wave, and the observed order of convergence of a resolution study.
+//! wave, the observed order of a resolution study's error against the experiment, and the
+//! order and extrapolation of its solutions against each other (Richardson).
 
 /// The rise above the lowest height so far that marks a wave's arrival (m).
 pub(crate) const ARRIVAL_RISE_M: f64 = 0.05;
@@ -77,6 +78,69 @@ pub(crate) fn observed_order(radii: &[f64], errors: &[f64]) -> Option<f64> {
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
+/// `(a^p - b^p) / (b^p - c^p)` for radii `a > b > c` (its limit at p = 0 below 1e-9).
+fn difference_ratio([a, b, c]: [f64; 3], p: f64) -> f64 {
+    if p.abs() < 1e-9 {
+        return (a / b).ln() / (b / c).ln();
+    }
+    (a.powf(p) - b.powf(p)) / (b.powf(p) - c.powf(p))
+}
+
+/// The order `p` at which solutions at radii `a > b > c` converge like `h_r = h + C r^p`
+/// (eq. 5.10a): the root of `difference_ratio(p) = d_ab / d_bc`, where `d_ab` is the RMS
+/// difference of the solutions at `a` and `b`; none unless it lies in (0, 8], that is unless
+/// the differences shrink.
+pub(crate) fn richardson_order(radii: [f64; 3], d_ab: f64, d_bc: f64) -> Option<f64> {
+    let ratio = d_ab / d_bc;
+    let (mut low, mut high) = (1e-6, 8.0);
+    if !ratio.is_finite() || ratio <= difference_ratio(radii, low) {
+        return None;
+    }
+    if ratio > difference_ratio(radii, high) {
+        return None;
+    }
+    // The ratio grows with p: bisect.
+    for _ in 0..100 {
+        let mid = 0.5 * (low + high);
+        if difference_ratio(radii, mid) < ratio {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    Some(0.5 * (low + high))
+}
+
+/// The solution at radius 0 from those at `b > c` converging at order `p` (eq. 5.10b):
+/// `h_c + (h_c - h_b) c^p / (b^p - c^p)`, sample by sample.
+pub(crate) fn richardson_extrapolate(
+    (b, h_b): (f64, &[f64]),
+    (c, h_c): (f64, &[f64]),
+    p: f64,
+) -> Vec<f64> {
+    let factor = c.powf(p) / (b.powf(p) - c.powf(p));
+    h_b.iter()
+        .zip(h_c)
+        .map(|(hb, hc)| hc + (hc - hb) * factor)
+        .collect()
+}
+
+/// The RMS of `a - b` over the samples where both are finite; NaN where none is.
+pub(crate) fn rms_between(a: &[f64], b: &[f64]) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (x, y) in a.iter().zip(b) {
+        if x.is_finite() && y.is_finite() {
+            sum += (x - y).powi(2);
+            n += 1;
+        }
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        (sum / n as f64).sqrt()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,5 +188,29 @@ mod tests {
         assert!((observed_order(&r, &e).unwrap() - 1.5).abs() < 1e-12);
         assert_eq!(observed_order(&r[..1], &e[..1]), None);
         assert_eq!(observed_order(&[0.02, 0.01], &[f64::NAN, 1.0]), None);
+    }
+
+    #[test]
+    fn richardson_recovers_the_order_and_the_limit_of_a_power_law_family() {
+        // h_r(t) = h(t) + C r^p g(t): the order and the limit come back exactly.
+        let t: Vec<f64> = (0..200).map(|k| k as f64 * 0.01).collect();
+        let exact: Vec<f64> = t.iter().map(|t| 0.3 + 0.1 * (2.0 * t).sin()).collect();
+        let solution = |r: f64| -> Vec<f64> {
+            t.iter()
+                .zip(&exact)
+                .map(|(t, h)| h + 40.0 * r.powf(1.7) * (1.0 + t.cos()))
+                .collect()
+        };
+        let radii = [0.025, 0.02, 0.015];
+        let [a, b, c] = radii.map(solution);
+        let p = richardson_order(radii, rms_between(&a, &b), rms_between(&b, &c)).unwrap();
+        assert!((p - 1.7).abs() < 1e-9, "{p}");
+        let limit = richardson_extrapolate((0.02, &b), (0.015, &c), p);
+        assert!(rms_between(&limit, &exact) < 1e-9);
+        // Differences that grow give no order; equal ones do (the radii's steps shrink).
+        assert_eq!(richardson_order(radii, 1.0, 2.0), None);
+        assert!(richardson_order(radii, 1.0, 1.0).is_some());
+        assert_eq!(richardson_order(radii, 1.0, 0.0), None);
+        assert!(rms_between(&[f64::NAN], &[1.0]).is_nan());
     }
 }

@@ -10,7 +10,10 @@ use std::path::{Path, PathBuf};
 use pf_solvers::Registry;
 
 use super::compare::steps_for;
-use super::gauge_metrics::{ARRIVAL_RISE_M, arrival, interpolate, observed_order, rms_difference};
+use super::gauge_metrics::{
+    ARRIVAL_RISE_M, arrival, interpolate, observed_order, richardson_extrapolate, richardson_order,
+    rms_between, rms_difference,
+};
 use super::options::{OutputOptions, split_specs};
 use super::spheric::{GAUGE_Z, GAUGES, Record, read_record};
 use crate::error::Result;
@@ -21,12 +24,15 @@ use crate::experiment::{Context, Experiment, Planned};
 use pf_report::Chart;
 use pf_report::{validation_charts, validation_markdown, validation_rows};
 use pf_schema::Metadata;
+use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
 use pf_schema::path_safe;
 use pf_schema::write_csv;
 use pf_schema::{Case, GaugeSpec, Plan, SceneOverrides, SceneSource, Task};
 use pf_schema::{GAUGES_CSV, read_gauges};
-use pf_schema::{GaugeError, MeasuredGauge, ObservedOrder, ValidationReport, ValidationRun};
+use pf_schema::{
+    GaugeError, MeasuredGauge, ObservedOrder, SolutionOrder, ValidationReport, ValidationRun,
+};
 
 /// Options of `pfbench validate`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -190,6 +196,7 @@ impl Experiment for Validate {
             gauges: Vec::new(),
             runs: Vec::new(),
             orders: Vec::new(),
+            richardson: Vec::new(),
         };
         report.gauges = measured_gauges(&record, args.duration, &report.sample_times);
         for &radius in &c.radii {
@@ -203,6 +210,7 @@ impl Experiment for Validate {
             }
         }
         report.orders = orders(&report, &c.solvers);
+        report.richardson = richardson(&report, &c.solvers);
         Ok(report)
     }
 
@@ -343,6 +351,55 @@ fn orders(report: &ValidationReport, solvers: &[String]) -> Vec<ObservedOrder> {
         }
     }
     orders
+}
+
+/// Per solver, gauge and three successive radii of its completed runs (coarsest first), the
+/// solutions against each other (eq. 5.10a, 5.10b): their differences, order and limit.
+fn richardson(report: &ValidationReport, solvers: &[String]) -> Vec<SolutionOrder> {
+    let mut found = Vec::new();
+    for solver in solvers {
+        let mut runs: Vec<&ValidationRun> = report
+            .runs
+            .iter()
+            .filter(|r| &r.solver == solver && r.status == RunStatus::Completed)
+            .collect();
+        runs.sort_by(|a, b| b.particle_radius.total_cmp(&a.particle_radius));
+        for triple in runs.windows(3) {
+            for (g, gauge) in report.gauges.iter().enumerate() {
+                found.push(solution_order(solver, triple, g, gauge));
+            }
+        }
+    }
+    found
+}
+
+/// Three runs (coarsest first) against each other at gauge `g`.
+fn solution_order(
+    solver: &str,
+    runs: &[&ValidationRun],
+    g: usize,
+    gauge: &MeasuredGauge,
+) -> SolutionOrder {
+    let heights = |k: usize| &runs[k].gauges[g].heights[..];
+    let radii = [0, 1, 2].map(|k| runs[k].particle_radius);
+    let differences = [
+        rms_between(heights(0), heights(1)),
+        rms_between(heights(1), heights(2)),
+    ];
+    let order = richardson_order(radii, differences[0], differences[1]);
+    let extrapolated = order.map_or_else(Vec::new, |p| {
+        richardson_extrapolate((radii[1], heights(1)), (radii[2], heights(2)), p)
+    });
+    let extrapolated_rms_m = order.map(|_| rms_between(&extrapolated, &gauge.heights));
+    SolutionOrder {
+        solver: solver.to_string(),
+        gauge: gauge.name.clone(),
+        radii: radii.to_vec(),
+        differences_m: differences.to_vec(),
+        order,
+        extrapolated,
+        extrapolated_rms_m,
+    }
 }
 
 /// The charts' time grid: every [`SAMPLE_EVERY_S`] from 0 to `until`.

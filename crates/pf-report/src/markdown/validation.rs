@@ -1,5 +1,6 @@
 //! `validate.md`: the gauges of SPHERIC test 2 against the experiment, a table per particle
-//! radius (solver x gauge: RMS height error and arrival), then the resolution study.
+//! radius (solver x gauge: RMS height error and arrival), then the resolution study: the
+//! error's order against the experiment, and the solutions' order against each other.
 
 use std::fmt::Write;
 
@@ -44,6 +45,7 @@ pub fn validation_markdown(report: &ValidationReport) -> String {
         radius_table(&mut s, report, radius, &runs);
     }
     orders_table(&mut s, report);
+    richardson_table(&mut s, report);
     s
 }
 
@@ -110,6 +112,49 @@ fn orders_table(s: &mut String, report: &ValidationReport) {
             "| `{}` | {} | {} |",
             o.solver,
             o.gauge,
+            fixed(o.order, 2, "-")
+        );
+    }
+}
+
+/// The solutions against each other: per solver, gauge and three successive radii, the two
+/// differences, their order and the extrapolated heights' distance from the record.
+fn richardson_table(s: &mut String, report: &ValidationReport) {
+    if report.richardson.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\nThe solutions against each other (Richardson, docs/design.md eq. 5.10a, 5.10b): for \
+         three successive radii a > b > c, the RMS differences d_ab and d_bc of their heights \
+         over the compared time, the order p at which `h_r = h + C r^p` gives that ratio (none \
+         where the differences do not shrink), and the RMS of the heights extrapolated to r = 0 \
+         from b and c against the record (m, and of its peak).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| solver | gauge | radii (mm) | d_ab (m) | d_bc (m) | order p | extrapolated RMS (m, of peak) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|");
+    for o in &report.richardson {
+        let radii: Vec<String> = o.radii.iter().map(|r| format!("{}", 1e3 * r)).collect();
+        let peak = report
+            .gauges
+            .iter()
+            .find(|g| g.name == o.gauge)
+            .map(|g| g.peak_m);
+        let extrapolated = match (o.extrapolated_rms_m, peak) {
+            (Some(e), Some(p)) => format!("{e:.3} ({:.0}%)", 100.0 * e / p),
+            _ => "-".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {:.4} | {:.4} | {} | {extrapolated} |",
+            o.solver,
+            o.gauge,
+            radii.join(", "),
+            o.differences_m[0],
+            o.differences_m[1],
             fixed(o.order, 2, "-")
         );
     }
