@@ -9,8 +9,9 @@ use serde_json::Value;
 use crate::args::work::WorkArgs;
 use crate::args::{
     bank::BankArgs, compare::CompareArgs, convergence::ConvergenceArgs, diff::DiffArgs,
-    perf::PerfArgs, precision::PrecisionArgs, single_run::RunArgs, snapshot::SnapshotArgs,
-    stability::StabilityArgs, sweep_rho::SweepArgs, tune_rho::TuneArgs, validate::ValidateArgs,
+    frontier::FrontierArgs, perf::PerfArgs, precision::PrecisionArgs, single_run::RunArgs,
+    snapshot::SnapshotArgs, stability::StabilityArgs, sweep_rho::SweepArgs, tune_rho::TuneArgs,
+    validate::ValidateArgs,
 };
 
 /// Projective Fluids solver benchmark.
@@ -37,6 +38,8 @@ pub(crate) enum Command {
     Convergence(ConvergenceArgs),
     /// Every solver through the stability suite: a verdict per case, tables and heat maps.
     Stability(StabilityArgs),
+    /// Where each solver's stable region ends along each stress axis, found by bisection.
+    Frontier(FrontierArgs),
     /// Cost of the time step at a fixed number of passes, per scene and thread count.
     Perf(PerfArgs),
     /// SPHERIC test 2 against the experiment: water heights per solver and particle radius.
@@ -101,9 +104,9 @@ impl Command {
     /// The experiment this command runs and its options, or none for the other commands.
     pub(crate) fn experiment(&self) -> Option<(&'static str, Value)> {
         use pf_experiments::{
-            BankOptions as B, CompareOptions as C, ConvergenceOptions as Cv, PerfOptions as P,
-            PrecisionOptions as Pr, StabilityOptions as St, SweepOptions as Sw, TuneOptions as T,
-            ValidateOptions as V,
+            BankOptions as B, CompareOptions as C, ConvergenceOptions as Cv, FrontierOptions as F,
+            PerfOptions as P, PrecisionOptions as Pr, StabilityOptions as St, SweepOptions as Sw,
+            TuneOptions as T, ValidateOptions as V,
         };
         Some(match self {
             Command::Compare(a) => ("compare", json(C::from(a.clone()))),
@@ -111,6 +114,7 @@ impl Command {
             Command::TuneRho(a) => ("tune-rho", json(T::from(a.clone()))),
             Command::Convergence(a) => ("convergence", json(Cv::from(a.clone()))),
             Command::Stability(a) => ("stability", json(St::from(a.clone()))),
+            Command::Frontier(a) => ("frontier", json(F::from(a.clone()))),
             Command::Perf(a) => ("perf", json(P::from(a.clone()))),
             Command::Validate(a) => ("validate", json(V::from(a.clone()))),
             Command::Bank(a) => ("bank", json(B::from(a.clone()))),

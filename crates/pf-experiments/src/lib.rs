@@ -34,6 +34,7 @@ pub use experiments::compare::CompareOptions;
 pub use experiments::convergence::ConvergenceOptions;
 pub use experiments::defaults::PAPER_SOLVERS;
 pub use experiments::diff::{Keyed, Sides, match_rows};
+pub use experiments::frontier::{FRONTIER_SOLVERS, FrontierOptions, default_axes};
 pub use experiments::options::{
     BoundOptions, Grid, OutputOptions, Repeats, Taus, at_least_one, parse_formulation, parse_grid,
     parse_non_negative, parse_positive, parse_relaxation, parse_repeats, parse_seconds,

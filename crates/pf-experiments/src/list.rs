@@ -12,7 +12,7 @@ use crate::conduct::AnyExperiment;
 use crate::error::{Context as _, Result};
 use crate::experiment::Experiment;
 use crate::experiments::{
-    bank, compare, convergence, perf, precision, stability, sweep_rho, tune_rho, validate,
+    bank, compare, convergence, frontier, perf, precision, stability, sweep_rho, tune_rho, validate,
 };
 
 /// Every experiment a `pfbench` knows.
@@ -30,6 +30,7 @@ impl Experiments {
             .with(tune_rho::TuneRho)
             .with(convergence::Convergence)
             .with(stability::Stability)
+            .with(frontier::StabilityFrontier)
             .with(perf::Perf)
             .with(validate::Validate)
             .with(bank::Bank)

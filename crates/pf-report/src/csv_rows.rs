@@ -9,6 +9,7 @@ use pf_schema::PrecisionReport;
 use pf_schema::RunStatus;
 use pf_schema::ValidationReport;
 use pf_schema::{CompareReport, RunResult, SceneResult};
+use pf_schema::{FrontierProbe, FrontierReport};
 use pf_schema::{StabilityReport, StabilityResult};
 use pf_schema::{SweepPoint, SweepReport};
 
@@ -279,6 +280,11 @@ pub fn stability_rows(report: &StabilityReport) -> Vec<StabilityRow<'_>> {
         .chain(&report.grid)
         .map(stability_row)
         .collect()
+}
+
+/// The rows of `frontier.csv`: every probe, as the report holds it.
+pub fn frontier_rows(report: &FrontierReport) -> &[FrontierProbe] {
+    &report.probes
 }
 
 /// A row of `perf.csv`: the report's row with its trials' range.

@@ -114,6 +114,10 @@ pub struct Scene {
     /// (docs/design.md eq. 2.18c); absent: unbounded (the paper's method).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_speed_gain: Option<f64>,
+    /// Displaces every block particle at the start by up to `amplitude` d along each axis,
+    /// from `seed`: a second start of the same scene (the frontiers' repeats); absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<JitterSpec>,
     /// Number of steps `pfbench run` does unless `--steps` says otherwise.
     #[serde(default = "steps")]
     pub steps: usize,
@@ -178,6 +182,16 @@ pub struct FluidBlock {
     /// Lattice spacing as a fraction of `2r`, in (0, 4].
     #[serde(default = "one")]
     pub spacing: f64,
+}
+
+/// `{ "amplitude": a, "seed": n }`: uniform displacements in [-a d, a d) per axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JitterSpec {
+    /// The largest displacement along an axis, in units of `d = 2r`, in [0, 0.5].
+    pub amplitude: f64,
+    /// The seed of the displacements.
+    pub seed: u64,
 }
 
 /// `{ "fixed": h }` or `{ "cfl": c, "min": h_min, "max": h_max }` (absent `cfl` keys default).

@@ -98,6 +98,17 @@ pub fn validate(scene: &Scene) -> Result<(), Invalid> {
     if let Some(b) = scene.max_correction {
         positive("max_correction", b)?;
     }
+    if let Some(j) = scene.jitter
+        && !(0.0..=0.5).contains(&j.amplitude)
+    {
+        return fail(
+            "jitter.amplitude",
+            format!(
+                "must lie in [0, 0.5] (a fraction of 2r), got {}",
+                j.amplitude
+            ),
+        );
+    }
     if let Some(g) = scene.max_speed_gain {
         positive("max_speed_gain", g)?;
     }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use pf_core::Scheme;
+use pf_core::random::Sequence;
 use pf_core::{
     Aabb, Fluid, Formulation, LocalProjection, Region, Relaxation, SetupError, StartState, Stepper,
     StopMeasure, StopRule, TimeStepControl, Vec3, Walls,
@@ -158,6 +159,14 @@ impl World {
     }
 }
 
+/// Displaces every point by up to `amplitude` (m) along each axis, from `seed`.
+fn jitter(points: &mut [Vec3], amplitude: f64, seed: u64) {
+    let mut random = Sequence::new(seed);
+    for p in points {
+        *p += amplitude * random.signed_vec();
+    }
+}
+
 /// The box whose faces the wall layer samples: the container, or under `volume` the container
 /// grown by the wall standoff on every side (eq. 2.1b), so that its faces bound the water.
 fn wall_box(scene: &Scene) -> Option<BoxSpec> {
@@ -222,7 +231,14 @@ fn fluid_particles(
                 ));
             }
         }
-        let points: Vec<Vec3> = lattice.into_iter().filter(|p| clear(p)).collect();
+        let mut points: Vec<Vec3> = lattice.into_iter().filter(|p| clear(p)).collect();
+        if let Some(j) = scene.jitter {
+            jitter(
+                &mut points,
+                j.amplitude * 2.0 * r,
+                j.seed.wrapping_add(k as u64),
+            );
+        }
         v.extend(std::iter::repeat_n(
             Vec3::from(block.velocity),
             points.len(),

@@ -2,6 +2,8 @@
 //! its block, with its volume's mass and at rest density inside; with `lattice` it is
 //! lighter and starts at 0.8 rho0.
 
+use pf_core::gauge::Gauge;
+use pf_core::{CubicSpline, DiagonalSolve, Solver};
 use pf_scenes::{World, parse, start_fluid};
 
 /// A 0.62 x 0.41 x 0.53 m block in a tank, at radius `r`, under convention `mass`.
@@ -84,5 +86,49 @@ fn under_volume_the_layer_along_a_wall_starts_at_rest_density_too() {
     assert!(
         (lattice - 0.894).abs() < 0.01,
         "lattice floor layer at {lattice}"
+    );
+}
+
+/// The water height (eq. 2.21) at the middle of a `w x h x w` column that filled its tank's
+/// floor at radius `r` under `mass`, averaged over the last quarter second of `seconds`.
+fn settled_height(r: f64, w: f64, h: f64, mass: &str, seconds: f64) -> f64 {
+    let text = format!(
+        r#"{{"name": "column", "particle_radius": {r}, "mass": "{mass}", "viscosity": 0.05,
+            "container": {{"min": [0, 0, 0], "max": [{w}, {top}, {w}]}},
+            "fluid_blocks": [{{"min": [0, 0, 0], "max": [{w}, {h}, {w}]}}]}}"#,
+        top = 1.5 * h
+    );
+    let scene = parse(&text, "column.json").unwrap();
+    let mut sim = World::build(&scene).unwrap().into_stepper().unwrap();
+    let volume = sim
+        .scheme()
+        .particle_volume
+        .unwrap_or(0.8 * (2.0 * r).powi(3));
+    let kernel = CubicSpline::new(4.0 * r);
+    let gauge = Gauge {
+        x: w / 2.0,
+        z: w / 2.0,
+        top: 1.5 * h,
+    };
+    let mut solver = Solver::plain("diagonal", Box::new(DiagonalSolve));
+    let mut heights = Vec::new();
+    while sim.time() < seconds {
+        sim.step(&mut solver).unwrap();
+        if sim.time() > seconds - 0.25 {
+            heights.push(gauge.height(sim.fluid().positions(), &kernel, volume));
+        }
+    }
+    heights.iter().sum::<f64>() / heights.len() as f64
+}
+
+#[test]
+fn a_column_of_the_volume_convention_settles_near_its_block_height() {
+    // A 0.1 x 0.3 x 0.1 m column at r = 1 cm (375 particles) after 1.5 s. Measured: 2.3%
+    // below its block (1.4% with a stop rule of 1e-6 d); with the wall layer in the faces the
+    // first layer started at 1.55 rho0, and a 0.5 m column stood at 0.635 m after 200 steps.
+    let height = settled_height(0.01, 0.1, 0.3, "volume", 1.5);
+    assert!(
+        (height / 0.3 - 1.0).abs() < 0.03,
+        "settled at {height} m of 0.3"
     );
 }

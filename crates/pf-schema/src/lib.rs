@@ -6,6 +6,7 @@ mod compare;
 mod convergence;
 mod diff;
 mod figures;
+mod frontier;
 mod machine_peaks;
 mod metadata;
 mod output;
@@ -33,6 +34,7 @@ pub use compare::{
 pub use convergence::{ConvergenceReport, Curve, FixedPoint};
 pub use diff::{DiffReport, DiffRow, DiffSide, Verdict as DiffVerdict};
 pub use figures::{RunFigures, mean, median};
+pub use frontier::{Frontier, FrontierAxis, FrontierEdge, FrontierProbe, FrontierReport};
 pub use machine_peaks::MachinePeaks;
 pub use metadata::{MachineState, Metadata, distinct, peak_rss_mib};
 pub use output::dir::{create_result_dir, path_safe, scratch_dir};

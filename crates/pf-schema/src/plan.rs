@@ -6,7 +6,9 @@
 use std::path::PathBuf;
 
 use pf_scenes::Scene;
-use pf_scenes::format::{FormulationSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec};
+use pf_scenes::format::{
+    FormulationSpec, JitterSpec, RelaxationSpec, StopMeasureSpec, TimeStepSpec,
+};
 use serde::{Deserialize, Serialize};
 
 use super::metadata::Metadata;
@@ -158,6 +160,18 @@ pub struct SceneOverrides {
     /// The particle radius (m; a resolution study).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub particle_radius: Option<f64>,
+    /// The constraint stiffness `k` (a stability frontier).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// The speed (m/s) of every moving block, in its own direction (an impact frontier).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block_speed: Option<f64>,
+    /// The lattice spacing of every block, a fraction of 2r (an over-density frontier).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block_spacing: Option<f64>,
+    /// The start's jitter (a frontier's repeat).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<JitterSpec>,
 }
 
 impl SceneOverrides {
@@ -184,6 +198,24 @@ impl SceneOverrides {
         if let Some(r) = self.particle_radius {
             scene.particle_radius = r;
         }
+        if let Some(k) = self.stiffness {
+            scene.stiffness = k;
+        }
+        for block in &mut scene.fluid_blocks {
+            if let Some(speed) = self.block_speed {
+                let v = block.velocity;
+                let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                if norm > 0.0 {
+                    block.velocity = v.map(|c| c * speed / norm);
+                }
+            }
+            if let Some(spacing) = self.block_spacing {
+                block.spacing = spacing;
+            }
+        }
+        if self.jitter.is_some() {
+            scene.jitter = self.jitter;
+        }
     }
 }
 
@@ -207,6 +239,14 @@ pub struct Case {
     /// Stop the steps once the simulated time reaches this (s); none: after `steps`.
     #[serde(default, with = "real::option")]
     pub until_time_s: Option<f64>,
+    /// End the steps as diverged once a step's fastest particle is faster than this (m/s;
+    /// a frontier's probe, whose verdict is decided then); none: run on.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "real::option"
+    )]
+    pub blow_up_speed_m_s: Option<f64>,
     /// Steps left out of the timing figures.
     pub warmup: usize,
     /// The stop rule of the `steps` steps.
@@ -291,6 +331,7 @@ impl Case {
             solver: solver.to_string(),
             steps,
             until_time_s: None,
+            blow_up_speed_m_s: None,
             warmup: 0,
             stop: Stop::Scene,
             threads,
@@ -313,6 +354,14 @@ impl Case {
     pub fn until(self, t: Option<f64>) -> Self {
         Self {
             until_time_s: t,
+            ..self
+        }
+    }
+
+    /// The same, ending as diverged at the first step faster than `speed` (m/s).
+    pub fn stop_at_blow_up(self, speed: f64) -> Self {
+        Self {
+            blow_up_speed_m_s: Some(speed),
             ..self
         }
     }

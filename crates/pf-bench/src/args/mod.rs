@@ -5,6 +5,7 @@ pub(crate) mod bank;
 pub(crate) mod compare;
 pub(crate) mod convergence;
 pub(crate) mod diff;
+pub(crate) mod frontier;
 pub(crate) mod output;
 pub(crate) mod perf;
 pub(crate) mod precision;
@@ -37,6 +38,7 @@ mod prelude {
         parse_grid, parse_non_negative, parse_positive, parse_relaxation, parse_repeats,
         parse_seconds, parse_share, parse_stop_measure, parse_taus, parse_time_step,
     };
+    pub(super) use pf_experiments::{FRONTIER_SOLVERS, FrontierOptions, default_axes};
     pub(super) use pf_experiments::{STABILITY_SOLVERS, StabilityOptions};
     pub(super) use pf_report::FrameFormat;
     pub(super) use pf_report::View;

@@ -7,6 +7,7 @@ mod compare;
 mod convergence;
 mod custom_backend;
 mod errors;
+mod frontier;
 mod interrupt;
 mod perf;
 mod plan_work_collect;

@@ -18,7 +18,7 @@ use super::observer::Observer;
 use super::perf_counts::phase_counts;
 use super::progress::RunProgress;
 use super::scene;
-use super::simulate::{Outcome, simulate};
+use super::simulate::{Ends, Outcome, simulate};
 use super::solver::build_solver;
 use crate::error::{Context as _, Result, bail};
 use pf_schema::RunFigures;
@@ -182,11 +182,15 @@ fn run_steps(
     let until = case.until_time_s;
     let mut progress = RunProgress::new(case.steps, until, env.quiet, env.plain_progress);
     let mut rows = Vec::new();
+    let ends = Ends {
+        until,
+        blow_up: case.blow_up_speed_m_s,
+    };
     let outcome = simulate(
         stepper,
         solver,
         case.steps,
-        until,
+        ends,
         env.pool,
         |record, stepper| {
             let row = StepRow::of(record);

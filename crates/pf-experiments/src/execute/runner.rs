@@ -165,6 +165,11 @@ impl Runner {
         }
     }
 
+    /// Whether it only reads complete cases (`pfbench collect`).
+    pub fn collecting(&self) -> bool {
+        self.mode == RunMode::Collect
+    }
+
     /// The same runner in `mode`.
     pub fn with_mode(self, mode: RunMode) -> Self {
         Self { mode, ..self }

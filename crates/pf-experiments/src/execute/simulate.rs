@@ -35,21 +35,33 @@ pub(crate) struct Outcome {
     pub message: Option<String>,
 }
 
+/// Where a run may end before its last step: a simulated time (s) and a blow-up speed (m/s).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Ends {
+    /// Stop once the simulated time reaches this.
+    pub until: Option<f64>,
+    /// Stop as diverged after a step whose fastest particle is faster than this.
+    pub blow_up: Option<f64>,
+}
+
 /// Advances `stepper` by up to `steps` steps with `solver`, each in `pool`, stopping early
-/// once the simulated time reaches `until` (s); `after_step` sees each record and the state
-/// after it (its errors end the run with that error).
+/// at `ends`; `after_step` sees each record and the state after it (its errors end the run
+/// with that error).
 pub(crate) fn simulate(
     stepper: &mut Stepper,
     solver: &mut Solver,
     steps: usize,
-    until: Option<f64>,
+    ends: Ends,
     pool: &rayon::ThreadPool,
     mut after_step: impl FnMut(&StepRecord, &Stepper) -> Result<()>,
 ) -> Result<Outcome> {
     for done in 0..steps {
         // A relative margin keeps a duration that is a whole number of steps from rounding
         // into one more step.
-        if until.is_some_and(|t| stepper.time() >= t * (1.0 - 1e-12)) {
+        if ends
+            .until
+            .is_some_and(|t| stepper.time() >= t * (1.0 - 1e-12))
+        {
             break;
         }
         wait_while_paused();
@@ -71,7 +83,16 @@ pub(crate) fn simulate(
             }
         };
         after_step(&record, stepper)?;
-        let diverged = record.diverged().then(|| divergence_message(&record));
+        let blown = ends.blow_up.filter(|&v| record.max_speed > v).map(|v| {
+            format!(
+                "blow-up: speed {:.1} m/s > {v:.1} m/s in step {}; the run stopped",
+                record.max_speed, record.step
+            )
+        });
+        let diverged = record
+            .diverged()
+            .then(|| divergence_message(&record))
+            .or(blown);
         if diverged.is_some() {
             return Ok(Outcome {
                 status: RunStatus::Diverged,

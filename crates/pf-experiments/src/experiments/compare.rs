@@ -148,7 +148,7 @@ fn overrides(args: &CompareOptions) -> SceneOverrides {
         stop_measure: args.stop_on,
         max_correction: args.bounds.max_correction,
         max_speed_gain: args.bounds.max_speed_gain,
-        particle_radius: None,
+        ..SceneOverrides::default()
     }
 }
 

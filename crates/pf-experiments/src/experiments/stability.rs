@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 use pf_scenes::format::FormulationSpec;
 use pf_solvers::Registry;
 
-use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed, first_blow_up};
+use super::blow_up::{BLOW_UP_FACTOR, characteristic_speed};
 use super::options::{BoundOptions, OutputOptions, parse_formulation, split_specs};
+use super::verdict::{KmaxRule, judge};
 use crate::error::{ExperimentError, Result, bail};
 use crate::execute::runner::{Results, case_dir};
 use crate::execute::solver::check_specs;
@@ -18,17 +19,12 @@ use crate::experiment::{Context, Experiment, Planned};
 use pf_report::Chart;
 use pf_report::{matrix_markdown, stability_charts, stability_markdown, stability_rows};
 use pf_schema::Metadata;
-use pf_schema::RunFigures;
-use pf_schema::RunStatus;
 use pf_schema::SCHEMA_VERSION;
-use pf_schema::StepRow;
 use pf_schema::path_safe;
 use pf_schema::read_steps;
 use pf_schema::write_csv;
 use pf_schema::{Case, Plan, SceneOverrides, SceneSource};
-use pf_schema::{
-    CaseInfo, StabilityBounds, StabilityReport, StabilityResult, StabilityVerdict as Verdict,
-};
+use pf_schema::{CaseInfo, StabilityBounds, StabilityReport, StabilityResult};
 
 /// The solvers a suite runs by default: every backend, Chebyshev with a fixed and with an
 /// adaptive rho, and Anderson.
@@ -69,73 +65,8 @@ pub struct StabilityOptions {
     pub output: OutputOptions,
 }
 
-/// The verdict of one run.
-fn judge(
-    status: RunStatus,
-    message: Option<&str>,
-    records: &[StepRow],
-    figures: &RunFigures,
-    bounds: &StabilityBounds,
-    blow_up_speed: f64,
-) -> (Verdict, String, f64, f64) {
-    let half = &records[records.len() / 2..];
-    let late = if half.is_empty() {
-        0.0
-    } else {
-        half.iter().map(|r| r.density_error_mean).sum::<f64>() / half.len() as f64
-    };
-    let share = if records.is_empty() {
-        0.0
-    } else {
-        figures.steps_at_max_iterations as f64 / records.len() as f64
-    };
-    let verdict = |v, why: String| (v, why, late, share);
-    match status {
-        RunStatus::Failed => return verdict(Verdict::Failed, message.unwrap_or("").into()),
-        RunStatus::Diverged => return verdict(Verdict::Diverged, message.unwrap_or("").into()),
-        RunStatus::Completed | RunStatus::Interrupted => {}
-    }
-    if let Some((step, speed)) = first_blow_up(records, blow_up_speed) {
-        return verdict(
-            Verdict::Diverged,
-            format!("blow-up: speed {speed:.1} m/s > {blow_up_speed:.1} m/s in step {step}"),
-        );
-    }
-    if status == RunStatus::Interrupted {
-        return verdict(
-            Verdict::Incomplete,
-            format!("interrupted after {} steps: not judged", records.len()),
-        );
-    }
-    let mut why = Vec::new();
-    if let Some(step) = figures.first_escape_step {
-        why.push(format!(
-            "{} particles escaped (first in step {step})",
-            figures.max_escaped
-        ));
-    }
-    if late > bounds.max_density_error {
-        why.push(format!(
-            "density error {:.2}% > {:.2}% over the second half",
-            100.0 * late,
-            100.0 * bounds.max_density_error
-        ));
-    }
-    if share > bounds.max_kmax_share {
-        why.push(format!(
-            "K_max hit in {:.0}% of steps (> {:.0}%)",
-            100.0 * share,
-            100.0 * bounds.max_kmax_share
-        ));
-    }
-    if why.is_empty() {
-        verdict(Verdict::Stable, String::new())
-    } else {
-        verdict(Verdict::Degraded, why.join("; "))
-    }
-}
-
-fn parse_formulations(text: &str) -> Result<Vec<FormulationSpec>> {
+/// The formulations of a comma-separated list.
+pub(crate) fn parse_formulations(text: &str) -> Result<Vec<FormulationSpec>> {
     text.split(',')
         .map(|f| {
             parse_formulation(f.trim())
@@ -383,6 +314,7 @@ fn collect_case(
                 &summary.figures,
                 &report.bounds,
                 c.blow_up_speed,
+                KmaxRule::Counted,
             );
             let result = StabilityResult {
                 case: c.name.clone(),
@@ -411,38 +343,4 @@ fn collect_case(
         });
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn row(step: usize) -> StepRow {
-        serde_json::from_value(serde_json::json!({
-            "step": step, "time_s": 0.002 * step as f64, "h_s": 0.002, "total_ms": 1.0,
-            "neighbour_ms": 0.1, "local_ms": 0.3, "global_ms": 0.3, "prepare_ms": 0.0,
-            "other_ms": 0.3, "outer_iterations": 5, "inner_iterations": 5, "restarts": 0,
-            "safeguards": 0, "failed_iteration": null, "rho": null, "stop_residual_d": 1e-4,
-            "status": "converged", "density_error_mean": 1e-4, "density_error_max": 1e-3,
-            "max_speed_m_s": 1.0, "escaped": 0, "factor_entries": 0
-        }))
-        .unwrap()
-    }
-
-    #[test]
-    fn an_interrupted_run_is_not_judged_stable_unless_it_blew_up() {
-        let bounds = StabilityBounds {
-            max_density_error: 0.01,
-            max_kmax_share: 0.5,
-            blow_up_factor: 10.0,
-        };
-        let judged = |status, rows: &[StepRow]| {
-            judge(status, None, rows, &RunFigures::of(rows, 0), &bounds, 20.0).0
-        };
-        let mut rows: Vec<StepRow> = (1..=5).map(row).collect();
-        assert_eq!(judged(RunStatus::Completed, &rows), Verdict::Stable);
-        assert_eq!(judged(RunStatus::Interrupted, &rows), Verdict::Incomplete);
-        rows[3].max_speed_m_s = 50.0;
-        assert_eq!(judged(RunStatus::Interrupted, &rows), Verdict::Diverged);
-    }
 }

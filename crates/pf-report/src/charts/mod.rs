@@ -4,6 +4,7 @@
 pub(crate) mod axes;
 pub(crate) mod compare;
 pub(crate) mod convergence;
+pub(crate) mod frontier;
 pub(crate) mod perf;
 pub(crate) mod precision;
 pub(crate) mod stability;

@@ -3,6 +3,7 @@
 pub(crate) mod compare;
 pub(crate) mod convergence;
 pub(crate) mod diff;
+pub(crate) mod frontier;
 pub(crate) mod numbers;
 pub(crate) mod perf;
 pub(crate) mod perf_roofline;
