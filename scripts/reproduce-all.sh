@@ -59,10 +59,8 @@ run_part() {
       --force --quiet ;;
   validation)
     scripts/validate.sh
-    RADII=0.025,0.02,0.015 SOLVERS=diagonal OUT=results/validation_resolution scripts/validate.sh
-    experiment validate bench-scenes/validation/spheric_test2_same_mass.json --solvers diagonal \
-      --radii 0.025,0.02,0.015 --duration 6 --threads 2 --out results/validation_same_mass \
-      --resume --quiet ;;
+    RADII=0.025,0.02,0.015,0.01 SOLVERS=diagonal,chebyshev OUT=results/validation_resolution \
+      scripts/validate.sh ;;
   paper_scenes) scripts/paper-scenes.sh ;;
   solvers) scripts/solvers-30k.sh ;;
   accelerators.sweeps | accelerators.table | accelerators.centered | accelerators.params)
