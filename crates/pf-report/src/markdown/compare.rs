@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::numbers::thousands;
-use super::steal::{most_stolen, stolen_sentence};
+use super::steal::most_stolen;
 use pf_schema::{CompareReport, Ranking, RunResult, SceneResult};
 
 /// Whether every entry of the table was judged against an unconverged reference: then the
@@ -139,9 +139,9 @@ fn legend(report: &CompareReport) -> String {
         trials_text(report),
         match every_entry_unconverged(report) {
             true =>
-                "Every entry's deviation verdict is against a reference that did not converge (see the reference lines below), so no entry is marked for it.",
+                "Every entry's deviation verdict is against a reference that did not converge (see the caveats below), so no entry is marked for it.",
             false =>
-                "‡: its deviation verdict is against a reference that did not converge (see the reference lines below).",
+                "‡: its deviation verdict is against a reference that did not converge (see the caveats below).",
         },
         100.0 * b.max_density_error,
         b.max_deviation_d
@@ -162,71 +162,104 @@ fn trials_text(report: &CompareReport) -> String {
     format!("trials ({})", per_scene.join(", "))
 }
 
-/// A line for each scene whose runs were timed on more than one machine (no winner), and
-/// one naming the largest share of CPU time the hypervisor stole during a trial.
-fn machine_lines(s: &mut String, report: &CompareReport) {
+/// The caveats that hold for the whole table, once each, in one list under it: the steal
+/// (its largest share per scene), the scenes timed on more than one machine, and the stop
+/// rule with the reference's convergence (one item when every scene shares them).
+fn caveats(s: &mut String, report: &CompareReport) {
+    let _ = writeln!(s, "\n**Caveats.**\n");
+    let stolen: Vec<(f64, String)> = report
+        .scenes
+        .iter()
+        .filter_map(|scene| {
+            let (run, share) = most_stolen(scene.table_runs().map(|r| (r, r.steal_max())))?;
+            let at = format!("{} ({} at tau {:e})", scene.name, run.solver.spec, run.tau);
+            Some((100.0 * share, at))
+        })
+        .collect();
+    if let Some(((first, at), rest)) = stolen.split_first() {
+        let others: String = rest
+            .iter()
+            .map(|(share, at)| format!(", {share:.1}% at {at}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "- Steal: the hypervisor stole up to {first:.1}% of the machine's CPU time during a \
+             trial at {at}{others}; a trial timed under steal is slower by about its share \
+             (each entry's largest share is `steal_max` in table.csv)."
+        );
+    }
     for scene in &report.scenes {
-        let shares = scene.table_runs().map(|r| (r, r.steal_max()));
-        if let Some((run, steal)) = most_stolen(shares) {
-            let which = format!(
-                "{} at tau {:e}; each entry's largest share is `steal_max` in table.csv",
-                run.solver.spec, run.tau
-            );
-            let _ = writeln!(s, "\n{}: {}", scene.name, stolen_sentence(steal, &which));
-        }
         let machines = scene.machines();
         if machines.len() > 1 {
             let _ = writeln!(
                 s,
-                "\n{}: the runs were timed on {} machines ({}), so no winner or tie is marked: timings from different hosts or CPU models are not compared.",
+                "- {}: the runs were timed on {} machines ({}), so no winner or tie is marked: timings from different hosts or CPU models are not compared.",
                 scene.name,
                 machines.len(),
                 machines.join("; ")
             );
         }
     }
+    let lines: Vec<(String, String, Option<String>)> = report
+        .scenes
+        .iter()
+        .map(|sc| {
+            let (line, count) = reference_line(sc);
+            (sc.name.clone(), line, count)
+        })
+        .collect();
+    let shared = lines.len() > 1 && lines.iter().all(|l| l.1 == lines[0].1);
+    if shared {
+        let counts: Vec<String> = lines
+            .iter()
+            .filter_map(|(name, _, count)| count.as_ref().map(|c| format!("{c} at {name}")))
+            .collect();
+        let counts = match counts.is_empty() {
+            true => String::new(),
+            false => format!(" Steps at K_max of the reference: {}.", counts.join(", ")),
+        };
+        let _ = writeln!(s, "- Every scene: {}{counts}", lines[0].1);
+    } else {
+        for (name, line, count) in lines {
+            let count = count.map_or(String::new(), |c| {
+                format!(" Steps at K_max of the reference: {c}.")
+            });
+            let _ = writeln!(s, "- {name}: {line}{count}");
+        }
+    }
 }
 
-/// Per scene: the table's stop rule and how well the reference converged.
-fn reference_lines(s: &mut String, report: &CompareReport) {
-    for scene in &report.scenes {
-        let Some(r) = &scene.reference else {
-            let k_max = scene.runs.first().map_or(0, |r| r.max_iterations);
-            let _ = writeln!(
-                s,
-                "\n{}: stop rule tau = {:e} for the table (K_max {k_max}); no reference run (`--reference none`), so no deviation is measured: the artifacts are the physical ones.",
-                scene.name, scene.taus[0],
-            );
-            continue;
-        };
-        let convergence = match &scene.reference_convergence {
-            Some(c) if c.converged() => format!(
-                "converged in every step (last increment median {:.1e} d, largest {:.1e} d)",
-                c.last_increment_median_d, c.last_increment_max_d
-            ),
-            Some(c) => format!(
-                "NOT converged: {} of {} steps ended at K_max; last increment median {:.1e} d, largest {:.1e} d, so deviations are measured against a point of a stalled iteration",
-                c.steps_at_max_iterations,
-                c.steps,
-                c.last_increment_median_d,
-                c.last_increment_max_d
-            ),
-            None => format!(
-                "{} of {} steps at K_max",
-                r.figures.steps_at_max_iterations, r.figures.steps
-            ),
-        };
-        let _ = writeln!(
-            s,
-            "\n{}: stop rule tau = {:e} for the table (K_max {}); reference run `{}` at tau = {:e}, {:.1} outer iterations per step: {convergence}.",
-            scene.name,
+/// A scene's stop rule for the table and how well its reference converged, and (where it
+/// did not) how many of its steps ended at `K_max`.
+fn reference_line(scene: &SceneResult) -> (String, Option<String>) {
+    let Some(r) = &scene.reference else {
+        let k_max = scene.runs.first().map_or(0, |r| r.max_iterations);
+        let line = format!(
+            "stop rule tau = {:e} for the table (K_max {k_max}); no reference run (`--reference none`), so no deviation is measured: the artifacts are the physical ones.",
             scene.taus[0],
-            r.max_iterations,
-            r.solver.spec,
-            r.tau,
-            r.figures.outer_iterations_per_step,
         );
-    }
+        return (line, None);
+    };
+    let (convergence, count) = match &scene.reference_convergence {
+        Some(c) if c.converged() => ("converged in every step".to_string(), None),
+        Some(c) => (
+            "NOT converged, so deviations are measured against a point of a stalled iteration"
+                .to_string(),
+            Some(format!("{} of {}", c.steps_at_max_iterations, c.steps)),
+        ),
+        None => (
+            "its convergence was not recorded".to_string(),
+            Some(format!(
+                "{} of {}",
+                r.figures.steps_at_max_iterations, r.figures.steps
+            )),
+        ),
+    };
+    let line = format!(
+        "stop rule tau = {:e} for the table (K_max {}); reference run `{}` at tau = {:e}: {convergence}.",
+        scene.taus[0], r.max_iterations, r.solver.spec, r.tau,
+    );
+    (line, count)
 }
 
 /// Per scene with more than one phase: a row per solver and window of simulated time.
@@ -279,7 +312,7 @@ pub fn table_markdown(report: &CompareReport) -> String {
     };
     let _ = writeln!(
         s,
-        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry{}; {} threads; the report written on \"{}\" (where the runs were timed on other machines, the lines under the table say so); commit {}; {}.\n",
+        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry{}; {} threads; the report written on \"{}\" (where the runs were timed on other machines, the caveats under the table say so); commit {}; {}.\n",
         report.warmup,
         trials_text(report),
         if report.repeat > 1 {
@@ -295,8 +328,7 @@ pub fn table_markdown(report: &CompareReport) -> String {
     s.push_str(&table1_markdown(report));
     s.push_str(&legend(report));
     s.push('\n');
-    machine_lines(&mut s, report);
-    reference_lines(&mut s, report);
+    caveats(&mut s, report);
     let _ = writeln!(s, "\n## Every run\n");
     if report.duration_s.is_some() {
         let _ = writeln!(
