@@ -97,7 +97,7 @@ impl<E: Experiment> AnyExperiment for E {
     }
 
     fn content(&self, dir: &Path) -> Result<ReportContent, ReportError> {
-        let report: E::Report = read(&dir.join(self.report_file()))?;
+        let report = self.upgraded(read(&dir.join(self.report_file()))?, dir);
         Ok(ReportContent {
             experiment: self.name().to_string(),
             metadata: self.metadata(&report).clone(),

@@ -94,6 +94,11 @@ pub trait Experiment: Send + Sync + 'static {
     ) -> Result<Self::Report, ExperimentError> {
         plan_run_collect(self, options, context, runner)
     }
+    /// A report as its page shows it: one written before a rule of the report existed is
+    /// brought up to it from the cases beside it in `dir` (default: as it is).
+    fn upgraded(&self, report: Self::Report, _dir: &Path) -> Self::Report {
+        report
+    }
     /// The report's metadata.
     fn metadata<'a>(&self, report: &'a Self::Report) -> &'a Metadata;
     /// The report's Markdown: its `.md` file and the body of its page.

@@ -16,7 +16,7 @@ use super::defaults::reference_solver;
 use super::diff::{Keyed, Sides, match_rows};
 use super::options::{BoundOptions, OutputOptions, Repeats, Taus, split_specs};
 use super::phases::phases;
-use super::stats::timing_of;
+use super::stats::{machines, timing_of};
 use crate::error::{ExperimentError, Result, bail};
 use crate::execute::case::FINAL_POSITIONS;
 use crate::execute::runner::{Results, case_dir};
@@ -242,9 +242,47 @@ fn solvers(args: &CompareOptions, registry: &Registry) -> Result<Vec<String>> {
     Ok(solvers)
 }
 
+/// The machines a run's trials were timed on, from their summaries in `dir` (the trials of
+/// the run whose first trial's steps are `steps_csv`, `cases/<id>-r0/steps.csv`).
+fn trial_machines(dir: &Path, steps_csv: &str) -> Vec<String> {
+    let Some(first) = steps_csv
+        .strip_prefix("cases/")
+        .and_then(|p| p.strip_suffix("/steps.csv"))
+    else {
+        return Vec::new();
+    };
+    let stem = first.trim_end_matches(|c: char| c.is_ascii_digit());
+    let Ok(entries) = std::fs::read_dir(dir.join("cases")) else {
+        return Vec::new();
+    };
+    let summaries: Vec<CaseSummary> = entries
+        .flatten()
+        .filter(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            name.strip_prefix(stem)
+                .is_some_and(|k| !k.is_empty() && k.chars().all(|c| c.is_ascii_digit()))
+        })
+        .filter_map(|e| pf_schema::read(&e.path().join("summary.json")).ok())
+        .collect();
+    machines(summaries.iter())
+}
+
 impl Experiment for Compare {
     type Options = CompareOptions;
     type Report = CompareReport;
+
+    /// Reports written before runs recorded their machines get them from their cases, so
+    /// that a scene timed on several machines says so and declares no winner.
+    fn upgraded(&self, mut report: CompareReport, dir: &Path) -> CompareReport {
+        for scene in &mut report.scenes {
+            for run in scene.runs.iter_mut() {
+                if let Some(timing) = run.timing.as_mut().filter(|t| t.machines.is_empty()) {
+                    timing.machines = trial_machines(dir, &run.steps_csv);
+                }
+            }
+        }
+        report
+    }
 
     fn name(&self) -> &'static str {
         "compare"

@@ -69,6 +69,13 @@ pub fn table1_markdown(report: &CompareReport) -> String {
         for (scene, ranking) in report.scenes.iter().zip(&rankings) {
             let entry = match scene.table_runs().find(|r| &r.solver.spec == spec) {
                 None => "-".to_string(),
+                Some(r) if scene.machines().len() > 1 => {
+                    let on = r
+                        .timing
+                        .as_ref()
+                        .map_or(String::new(), |t| t.machines.join("; "));
+                    format!("{} (on {on})", cell(ranking, r, mark_unconverged))
+                }
                 Some(r) => cell(ranking, r, mark_unconverged),
             };
             let _ = write!(s, " {entry} |");
@@ -301,6 +308,21 @@ fn phase_table(s: &mut String, report: &CompareReport) {
     }
 }
 
+/// Where the table's runs were timed: their machine, every machine when they ran on more
+/// than one (each entry then names its own), or, without a record, the report's.
+fn where_timed(report: &CompareReport) -> String {
+    let machines = pf_schema::distinct(report.scenes.iter().flat_map(|sc| sc.machines()));
+    match machines.as_slice() {
+        [] => format!("the report written on \"{}\"", report.metadata.cpu),
+        [one] => format!("timed on {one}"),
+        many => format!(
+            "timed on {} machines ({}), each entry naming its own, not compared across them",
+            many.len(),
+            many.join("; ")
+        ),
+    }
+}
+
 /// The whole `table.md`: Table 1, its footer, the detail table of every run, the phases.
 pub fn table_markdown(report: &CompareReport) -> String {
     let m = &report.metadata;
@@ -312,7 +334,7 @@ pub fn table_markdown(report: &CompareReport) -> String {
     };
     let _ = writeln!(
         s,
-        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry{}; {} threads; the report written on \"{}\" (where the runs were timed on other machines, the caveats under the table say so); commit {}; {}.\n",
+        "Mean wall time per time step (ms), {length}, the first {} steps left out, {} per entry{}; {} threads; {}; commit {}; {}.\n",
         report.warmup,
         trials_text(report),
         if report.repeat > 1 {
@@ -321,7 +343,7 @@ pub fn table_markdown(report: &CompareReport) -> String {
             ""
         },
         m.threads,
-        m.cpu,
+        where_timed(report),
         m.commit,
         m.date
     );
