@@ -234,6 +234,14 @@ fn level(verdict: Verdict) -> Option<u8> {
     }
 }
 
+/// The judged probes' positions and verdict levels, for the search.
+fn levels(probes: &[(f64, FrontierProbe)]) -> Vec<(f64, u8)> {
+    probes
+        .iter()
+        .filter_map(|(u, p)| level(p.verdict).map(|l| (*u, l)))
+        .collect()
+}
+
 /// A complete probe judged (§5.5).
 fn judged(
     dir: &Path,
@@ -290,11 +298,7 @@ fn search(
     };
     let span = &line.axis.span;
     loop {
-        let levels: Vec<(f64, u8)> = found
-            .probes
-            .iter()
-            .filter_map(|(u, p)| level(p.verdict).map(|l| (*u, l)))
-            .collect();
+        let levels = levels(&found.probes);
         let next = next_positions(span, &levels, &LEVELS, args.width);
         if next.is_empty() {
             return Ok(found);
@@ -343,11 +347,7 @@ fn edge_report(
 
 /// A line's frontier from its probes.
 fn frontier(line: &Line, searched: &Searched, width: f64) -> Frontier {
-    let levels: Vec<(f64, u8)> = searched
-        .probes
-        .iter()
-        .filter_map(|(u, p)| level(p.verdict).map(|l| (*u, l)))
-        .collect();
+    let levels = levels(&searched.probes);
     let failed = searched
         .probes
         .iter()

@@ -75,6 +75,15 @@ pub(crate) enum Edge {
     },
 }
 
+/// The first position probed at `level` or above (infinite when none is).
+fn first_at(probes: &[(f64, u8)], level: u8) -> f64 {
+    probes
+        .iter()
+        .filter(|p| p.1 >= level)
+        .map(|p| p.0)
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The edge of `level` in `probes` (position, verdict level), with `width` the widest
 /// bracket accepted. Probes need not be monotone: the bracket is the first position at the
 /// level and the last position below it before that one.
@@ -86,11 +95,7 @@ pub(crate) fn edge(span: &Span, probes: &[(f64, u8)], level: u8, width: f64) -> 
     if easy >= level {
         return Edge::AtEasyEnd;
     }
-    let first_at = probes
-        .iter()
-        .filter(|p| p.1 >= level)
-        .map(|p| p.0)
-        .fold(f64::INFINITY, f64::min);
+    let first_at = first_at(probes, level);
     if hard < level && !first_at.is_finite() {
         return Edge::BeyondHardEnd;
     }
@@ -140,11 +145,7 @@ pub(crate) fn next_positions(
 /// Whether the probes contradict a frontier along the axis: a position below `level` past
 /// one at it.
 pub(crate) fn non_monotone(probes: &[(f64, u8)], level: u8) -> bool {
-    let first_at = probes
-        .iter()
-        .filter(|p| p.1 >= level)
-        .map(|p| p.0)
-        .fold(f64::INFINITY, f64::min);
+    let first_at = first_at(probes, level);
     probes.iter().any(|p| p.1 < level && p.0 > first_at)
 }
 
