@@ -9,12 +9,21 @@ const TINY: &str = r#"{"name": "base", "particle_radius": 0.05,
     "fluid_blocks": [{"min": [-0.5, 0, -0.3], "max": [0, 0.8, 0.3]}],
     "time_step": {"fixed": 0.002}, "stop": {"tau": 0.001, "max_iterations": 100}}"#;
 
+/// The `over_density` axis's scene: a 0.5 m cube (125 particles at rest density) a support
+/// clear of every wall, with an interior a support deep.
+const FLOATING: &str = r#"{"name": "floating_block", "particle_radius": 0.05,
+    "container": {"min": [-0.5, 0, -0.5], "max": [0.5, 1.0, 0.5]},
+    "fluid_blocks": [{"min": [-0.25, 0.25, -0.25], "max": [0.25, 0.75, 0.25]}],
+    "time_step": {"fixed": 0.002}, "stop": {"tau": 0.001, "max_iterations": 100}}"#;
+
 #[test]
 fn a_frontier_search_brackets_its_edge_with_its_own_probes_and_resumes() {
     let dir = tempfile::tempdir().unwrap();
     let suite = dir.path().join("suite");
     std::fs::create_dir(&suite).unwrap();
     std::fs::write(suite.join("base.json"), TINY).unwrap();
+    std::fs::create_dir(suite.join("frontier")).unwrap();
+    std::fs::write(suite.join("frontier/floating_block.json"), FLOATING).unwrap();
     let out = dir.path().join("out");
     let run = |extra: &str| {
         let mut args = vec![

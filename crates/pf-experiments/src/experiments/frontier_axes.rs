@@ -68,7 +68,7 @@ pub(crate) const AXES: [Axis; 7] = [
     axis(
         "over_density",
         "start density (rho0)",
-        "base",
+        "frontier/floating_block",
         1.0,
         2.0,
         Scale::Linear,
