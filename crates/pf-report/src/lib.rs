@@ -6,6 +6,7 @@ mod charts;
 mod csv_rows;
 mod error;
 mod font;
+mod frontier_lines;
 mod html;
 mod markdown;
 mod media;

@@ -1,11 +1,13 @@
 //! The stability frontiers' charts, from the report alone: per axis, each solver's largest
-//! stable value as a bar, its bracket as the whisker.
+//! stable value in every repeat as a bar, its bracket as the whisker.
 
 use super::super::chart::{Bar, Body, Chart};
+use crate::frontier_lines::axis_lines;
 use pf_schema::{FrontierAxis, FrontierReport};
 
-/// One bar chart per axis (the first search of each line; lines without a bracket or
-/// stable to the hard end are drawn at their end value, without a whisker).
+/// One bar chart per axis: each line's reach in every repeat, its bracket the whisker
+/// (a line stable to the hard end is drawn at that end, without a whisker; a noisy line's
+/// label says so).
 pub fn frontier_charts(report: &FrontierReport) -> Vec<Chart> {
     report
         .axes
@@ -15,19 +17,18 @@ pub fn frontier_charts(report: &FrontierReport) -> Vec<Chart> {
 }
 
 fn axis_chart(report: &FrontierReport, axis: &FrontierAxis) -> Chart {
-    let bars = report
-        .frontiers
+    let bars = axis_lines(report, axis)
         .iter()
-        .filter(|f| f.axis == axis.name && f.repeat == 0)
-        .filter_map(|f| {
-            let edge = &f.unstable;
+        .filter_map(|line| {
+            let edge = &line.first(|f| &f.unstable).unstable;
             let (value, whisker) = match (edge.kind.as_str(), edge.below, edge.at) {
                 ("found", Some(b), Some(a)) => (b, Some((b.min(a), b.max(a)))),
                 ("beyond_hard_end", _, _) => (axis.hard, None),
                 _ => return None,
             };
+            let noisy = if line.any_noisy() { ", noisy" } else { "" };
             Some(Bar {
-                label: format!("{} ({})", f.solver, f.formulation),
+                label: format!("{} ({}{noisy})", line.solver, line.formulation),
                 value,
                 whisker,
             })

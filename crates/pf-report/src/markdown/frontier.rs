@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use crate::frontier_lines::{Line, axis_lines};
 use pf_schema::{Frontier, FrontierAxis, FrontierEdge, FrontierReport};
 
 /// The safe side of an edge as text: `[below, at]`, `> hard` or `< easy`.
@@ -33,41 +34,39 @@ impl std::fmt::Display for Number {
     }
 }
 
-/// Whether two repeats' brackets of an edge are apart (neither contains the other's).
-fn apart(a: &FrontierEdge, b: &FrontierEdge) -> bool {
-    match (a.kind.as_str(), b.kind.as_str()) {
-        ("found", "found") => {
-            let range = |e: &FrontierEdge| {
-                let (x, y) = (e.below.unwrap_or(f64::NAN), e.at.unwrap_or(f64::NAN));
-                (x.min(y), x.max(y))
-            };
-            let ((a0, a1), (b0, b1)) = (range(a), range(b));
-            a1 < b0 || b1 < a0
-        }
-        (x, y) => x != y,
+/// A repeat's own stable reach, briefly: its safe value, `beyond H`, `not at E` or `failed`.
+fn repeat_reach(f: &Frontier, axis: &FrontierAxis) -> String {
+    match (f.unstable.kind.as_str(), f.unstable.below) {
+        ("found", Some(b)) => format!("{}", Number(b)),
+        _ => edge_text(&f.unstable, axis)
+            .split(" [")
+            .next()
+            .unwrap_or_default()
+            .to_string(),
     }
 }
 
-/// The lines of `axis`, `formulation` and `solver`, repeat by repeat.
-fn repeats<'a>(
-    report: &'a FrontierReport,
-    axis: &str,
-    formulation: &str,
-    solver: &str,
-) -> Vec<&'a Frontier> {
-    report
-        .frontiers
-        .iter()
-        .filter(|f| f.axis == axis && f.formulation == formulation && f.solver == solver)
-        .collect()
+/// Whether the line's repeats agree, or on what they do not.
+fn agreement(line: &Line) -> String {
+    let mut notes = Vec::new();
+    if line.noisy(|f| &f.unstable) {
+        notes.push("stable edge noisy");
+    }
+    if line.noisy(|f| &f.diverged) {
+        notes.push("divergence noisy");
+    }
+    if line.repeats.iter().any(|f| f.non_monotone) {
+        notes.push("non-monotone");
+    }
+    if notes.is_empty() {
+        "yes".to_string()
+    } else {
+        notes.join(", ")
+    }
 }
 
-/// Whether a line's repeats disagree on `edge` by more than its bracket.
-fn noisy(lines: &[&Frontier], edge: impl Fn(&Frontier) -> &FrontierEdge) -> bool {
-    lines.windows(2).any(|w| apart(edge(w[0]), edge(w[1])))
-}
-
-/// The table of one axis: a row per solver and formulation.
+/// The table of one axis: a row per solver and formulation, its edges those that hold in
+/// every repeat.
 fn axis_table(s: &mut String, report: &FrontierReport, axis: &FrontierAxis) {
     let _ = writeln!(
         s,
@@ -80,83 +79,73 @@ fn axis_table(s: &mut String, report: &FrontierReport, axis: &FrontierAxis) {
     );
     let _ = writeln!(
         s,
-        "| solver | formulation | stable up to [bracket] | diverges [bracket] | repeats agree |"
+        "| solver | formulation | stable in every repeat up to [bracket] | each repeat's | \
+         diverges first at [bracket] | repeats agree |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|");
-    for formulation in &report.formulations {
-        for solver in &report.solvers {
-            let lines = repeats(report, &axis.name, formulation, solver);
-            let Some(first) = lines.first() else { continue };
-            let mut agree = Vec::new();
-            if noisy(&lines, |f| &f.unstable) {
-                agree.push("stable edge noisy");
-            }
-            if noisy(&lines, |f| &f.diverged) {
-                agree.push("divergence noisy");
-            }
-            if lines.iter().any(|f| f.non_monotone) {
-                agree.push("non-monotone");
-            }
-            let agree = if agree.is_empty() {
-                "yes".to_string()
-            } else {
-                agree.join(", ")
-            };
-            let _ = writeln!(
-                s,
-                "| `{solver}` | {formulation} | {} | {} | {agree} |",
-                edge_text(&first.unstable, axis),
-                edge_text(&first.diverged, axis)
-            );
-        }
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for line in axis_lines(report, axis) {
+        let each: Vec<String> = line.repeats.iter().map(|f| repeat_reach(f, axis)).collect();
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {} | {} | {} |",
+            line.solver,
+            line.formulation,
+            edge_text(&line.first(|f| &f.unstable).unstable, axis),
+            each.join("; "),
+            edge_text(&line.first(|f| &f.diverged).diverged, axis),
+            agreement(&line)
+        );
     }
 }
 
-/// How far toward the hard end a line stays stable (its safe value; the hard end when beyond).
-fn reach(f: &Frontier, axis: &FrontierAxis) -> Option<f64> {
-    match f.unstable.kind.as_str() {
-        "found" => f.unstable.below,
-        "beyond_hard_end" => Some(axis.hard),
-        _ => None,
-    }
-}
-
-/// Per axis and formulation, the solvers' stable reach when it differs by 2x or more.
+/// Per axis and formulation, the solvers' stable reach in every repeat when it differs by 2x
+/// or more, with a word where an end of the comparison is noisy.
 fn differences(s: &mut String, report: &FrontierReport) {
     let _ = writeln!(
         s,
-        "\n## Where the solvers differ by a factor of 2 or more\n"
+        "\n## Where the solvers differ by a factor of 2 or more\n\nEach solver's reach is \
+         the one that holds in every repeat.\n"
     );
     let mut any = false;
     for axis in &report.axes {
-        let toward_hard = axis.hard > axis.easy;
         for formulation in &report.formulations {
-            let mut reaches: Vec<(&str, f64)> = report
-                .frontiers
-                .iter()
-                .filter(|f| f.axis == axis.name && &f.formulation == formulation && f.repeat == 0)
-                .filter_map(|f| reach(f, axis).map(|r| (f.solver.as_str(), r)))
+            let mut reaches: Vec<(Line, f64)> = axis_lines(report, axis)
+                .into_iter()
+                .filter(|l| l.formulation == formulation)
+                .filter_map(|l| l.reach().map(|r| (l, r)))
                 .collect();
             reaches.sort_by(|a, b| a.1.total_cmp(&b.1));
-            if !toward_hard {
+            if axis.hard < axis.easy {
                 reaches.reverse();
             }
-            let (Some(least), Some(most)) = (reaches.first(), reaches.last()) else {
+            let (Some((least, low)), Some((most, high))) = (reaches.first(), reaches.last()) else {
                 continue;
             };
-            let factor = (most.1 / least.1).max(least.1 / most.1);
-            if factor >= 2.0 {
-                any = true;
-                let _ = writeln!(
-                    s,
-                    "- **{}, {formulation}**: `{}` stays stable to {}, `{}` only to {} ({factor:.1}x).",
-                    axis.name,
-                    most.0,
-                    Number(most.1),
-                    least.0,
-                    Number(least.1)
-                );
+            let factor = (high / low).max(low / high);
+            if factor < 2.0 {
+                continue;
             }
+            any = true;
+            let noisy: Vec<String> = [least, most]
+                .iter()
+                .filter(|l| l.any_noisy())
+                .map(|l| format!("`{}`", l.solver))
+                .collect();
+            let noisy = if noisy.is_empty() {
+                String::new()
+            } else {
+                format!("; the repeats disagree for {}", noisy.join(" and "))
+            };
+            let _ = writeln!(
+                s,
+                "- **{}, {formulation}**: `{}` stays stable to {}, `{}` only to {} \
+                 ({factor:.1}x{noisy}).",
+                axis.name,
+                most.solver,
+                Number(*high),
+                least.solver,
+                Number(*low)
+            );
         }
     }
     if !any {
@@ -187,7 +176,8 @@ pub fn frontier_markdown(report: &FrontierReport) -> String {
          {:.2}% and `K_max` hit in at most {:.0}% of its steps (left out on the `max_iterations` \
          axis); `diverged` with NaN, the safeguard's give-up or a speed above {} times the \
          scene's characteristic speed; `degraded` otherwise. \"stable up to\" is the last value \
-         probed stable before the first one that is not, and the bracket is those two values.",
+         probed stable before the first one that is not, and the bracket is those two values; \
+         a line's edge is the one every repeat passes, its repeats' own beside it.",
         report.suite,
         report.duration_s,
         100.0 * report.width,
