@@ -124,8 +124,13 @@ fn settled_height(r: f64, w: f64, h: f64, mass: &str, seconds: f64) -> f64 {
 #[test]
 fn a_column_of_the_volume_convention_settles_near_its_block_height() {
     // A 0.1 x 0.3 x 0.1 m column at r = 1 cm (375 particles) after 1.5 s. Measured: 2.3%
-    // below its block (1.4% with a stop rule of 1e-6 d); with the wall layer in the faces the
-    // first layer started at 1.55 rho0, and a 0.5 m column stood at 0.635 m after 200 steps.
+    // below its block; 2.1% with a stop rule of 1e-6 d (K_max 100), 2.4% for a 0.2 m wide
+    // column, 2.3% for a 0.6 m tall one and 1.6% at r = 5 mm. The deficit is a share of the
+    // height that neither the walls (width), the hydrostatic load (height) nor the stop rule
+    // sets, and it shrinks with the radius, while the settled interior's density is 1.0003
+    // rho0: the settled particles pack more closely than the start lattice at the same
+    // kernel sum. Why, is not established. With the wall layer in the faces the first layer
+    // started at 1.55 rho0, and a 0.5 m column stood at 0.635 m after 200 steps.
     let height = settled_height(0.01, 0.1, 0.3, "volume", 1.5);
     assert!(
         (height / 0.3 - 1.0).abs() < 0.03,
