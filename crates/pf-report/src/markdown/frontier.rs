@@ -34,15 +34,11 @@ impl std::fmt::Display for Number {
     }
 }
 
-/// A repeat's own stable reach, briefly: its safe value, `beyond H`, `not at E` or `failed`.
+/// A repeat's own stable reach, briefly: its safe value without the bracket, else the edge's text.
 fn repeat_reach(f: &Frontier, axis: &FrontierAxis) -> String {
     match (f.unstable.kind.as_str(), f.unstable.below) {
         ("found", Some(b)) => format!("{}", Number(b)),
-        _ => edge_text(&f.unstable, axis)
-            .split(" [")
-            .next()
-            .unwrap_or_default()
-            .to_string(),
+        _ => edge_text(&f.unstable, axis),
     }
 }
 
