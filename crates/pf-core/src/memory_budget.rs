@@ -15,10 +15,13 @@ pub const BYTES_PER_FLUID_PARTICLE: u64 = 1_000;
 /// Bytes per boundary particle: its position, weight, grid slot and sort buffers.
 pub const BYTES_PER_BOUNDARY_PARTICLE: u64 = 64;
 
-/// The estimated peak resident memory of a simulation of `fluid` and `boundary` particles.
-pub fn estimated_peak_bytes(fluid: usize, boundary: usize) -> u64 {
+/// The estimated peak resident memory of a simulation of `fluid` and `boundary` particles
+/// with a solver that keeps `solver_bytes` per fluid particle of its own (an accelerator's
+/// history, [`crate::Solver::bytes_per_unknown`]).
+pub fn estimated_peak_bytes(fluid: usize, boundary: usize, solver_bytes: u64) -> u64 {
+    let per_fluid = BYTES_PER_FLUID_PARTICLE.saturating_add(solver_bytes);
     BASE_BYTES
-        .saturating_add((fluid as u64).saturating_mul(BYTES_PER_FLUID_PARTICLE))
+        .saturating_add((fluid as u64).saturating_mul(per_fluid))
         .saturating_add((boundary as u64).saturating_mul(BYTES_PER_BOUNDARY_PARTICLE))
 }
 
@@ -47,15 +50,16 @@ pub fn available() -> Option<Available> {
         .map(|(bytes, limit)| Available { bytes, limit })
 }
 
-/// Refuses a simulation of `fluid` and `boundary` particles whose estimated peak is more
-/// than the memory available.
-pub fn check(fluid: usize, boundary: usize) -> Result<(), SetupError> {
-    let estimate = estimated_peak_bytes(fluid, boundary);
+/// Refuses a simulation of `fluid` and `boundary` particles, with a solver that keeps
+/// `solver_bytes` per fluid particle, whose estimated peak is more than the memory available.
+pub fn check(fluid: usize, boundary: usize, solver_bytes: u64) -> Result<(), SetupError> {
+    let estimate = estimated_peak_bytes(fluid, boundary, solver_bytes);
     match available() {
         Some(a) if estimate > a.bytes => Err(SetupError::MemoryBudget {
             fluid,
             boundary,
             estimate_gib: gib(estimate),
+            solver_gib: gib((fluid as u64).saturating_mul(solver_bytes)),
             available_gib: gib(a.bytes),
             limit: a.limit,
         }),
@@ -108,14 +112,17 @@ mod tests {
 
     #[test]
     fn the_estimate_grows_with_the_particles_and_this_machine_has_some_memory() {
-        assert_eq!(estimated_peak_bytes(0, 0), BASE_BYTES);
-        assert!(estimated_peak_bytes(2, 1) > estimated_peak_bytes(1, 1));
-        assert!(estimated_peak_bytes(1, 2) > estimated_peak_bytes(1, 1));
+        assert_eq!(estimated_peak_bytes(0, 0, 0), BASE_BYTES);
+        assert!(estimated_peak_bytes(2, 1, 0) > estimated_peak_bytes(1, 1, 0));
+        assert!(estimated_peak_bytes(1, 2, 0) > estimated_peak_bytes(1, 1, 0));
+        assert!(estimated_peak_bytes(1, 1, 8) > estimated_peak_bytes(1, 1, 0));
         let a = available().expect("Linux gives /proc/meminfo");
         assert!(a.bytes > 0, "{a:?}");
-        assert!(check(1000, 1000).is_ok());
+        assert!(check(1000, 1000, 0).is_ok());
         // A billion particles need about a terabyte.
-        let err = check(1_000_000_000, 0).unwrap_err().to_string();
-        assert!(err.contains("GiB"), "{err}");
+        let err = check(1_000_000_000, 0, 0).unwrap_err().to_string();
+        assert!(err.contains("GiB") && !err.contains("solver"), "{err}");
+        let err = check(1_000_000_000, 0, 1000).unwrap_err().to_string();
+        assert!(err.contains("931.3 GiB of them the solver's own"), "{err}");
     }
 }

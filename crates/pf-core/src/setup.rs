@@ -7,7 +7,8 @@
 pub enum SetupError {
     /// A simulation whose estimated peak memory is more than the memory available.
     #[error(
-        "{fluid} fluid and {boundary} boundary particles need about {estimate_gib:.1} GiB (docs/design.md §6), more than the {available_gib:.1} GiB left under {limit}: use a larger particle_radius or smaller fluid blocks, or free memory"
+        "{fluid} fluid and {boundary} boundary particles need about {estimate_gib:.1} GiB{} (docs/design.md §6), more than the {available_gib:.1} GiB left under {limit}: use a larger particle_radius or smaller fluid blocks, or free memory",
+        solver_share(.solver_gib)
     )]
     MemoryBudget {
         /// Fluid particles.
@@ -16,6 +17,8 @@ pub enum SetupError {
         boundary: usize,
         /// The estimated peak (GiB).
         estimate_gib: f64,
+        /// The part of it the solver keeps of its own, an accelerator's history (GiB).
+        solver_gib: f64,
         /// The memory available (GiB).
         available_gib: f64,
         /// Which limit.
@@ -105,4 +108,13 @@ pub struct TooManyPairs {
     pub pairs: u64,
     /// The most the lists hold.
     pub limit: u64,
+}
+
+/// The solver's share of a memory estimate, where it has one.
+fn solver_share(solver_gib: &f64) -> String {
+    if *solver_gib > 0.0 {
+        format!(", {solver_gib:.1} GiB of them the solver's own")
+    } else {
+        String::new()
+    }
 }

@@ -201,6 +201,12 @@ pub trait Accelerator: Send {
     fn reads(&self, unknowns: usize) -> u64 {
         3 * unknowns as u64
     }
+
+    /// Bytes the accelerator keeps per unknown beyond the step's own buffers (its history),
+    /// counted by the memory check before a run (docs/design.md §6); none by default.
+    fn bytes_per_unknown(&self) -> u64 {
+        0
+    }
 }
 
 /// A solver: a backend plus an optional accelerator, with the spec it was built from.
@@ -232,6 +238,14 @@ impl Solver {
     /// The spec string, as reported (e.g. `diagonal`).
     pub fn spec(&self) -> &str {
         &self.spec
+    }
+
+    /// Bytes the solver keeps per unknown beyond the step's own buffers: its accelerator's
+    /// history (docs/design.md §6).
+    pub fn bytes_per_unknown(&self) -> u64 {
+        self.accelerator
+            .as_ref()
+            .map_or(0, |a| a.bytes_per_unknown())
     }
 
     /// The global-solve backend.

@@ -141,18 +141,45 @@ fn the_memory_estimate_is_within_a_fifth_of_the_measured_peaks() {
     let report: pf_schema::PerfReport = pf_schema::read(&root().join("results/perf/perf.json"))
         .expect("results/perf/perf.json reads");
     assert!(report.rows.len() >= 5, "{}", report.rows.len());
+    estimate_within_a_fifth(&report);
+}
+
+/// The same for the accelerators' peaks at 88k, whose history (Anderson's m = 1, 5, 16:
+/// 96 to 816 bytes per particle) the estimate counts through the solver's own figure.
+#[test]
+fn the_memory_estimate_with_an_accelerator_is_within_a_fifth_of_its_peak() {
+    for run in [
+        "jacobi-1",
+        "chebyshev",
+        "anderson_m1",
+        "anderson",
+        "anderson_m16",
+    ] {
+        let file = root().join(format!("results/perf_accelerators/{run}/perf.json"));
+        let report: pf_schema::PerfReport = pf_schema::read(&file).expect("the report reads");
+        estimate_within_a_fifth(&report);
+    }
+}
+
+/// Every row's estimate, for the report's solver, within 20% of its measured peak.
+fn estimate_within_a_fifth(report: &pf_schema::PerfReport) {
+    let solver = pf_solvers::Registry::builtin()
+        .build(&report.solver)
+        .expect("the report's solver builds");
     for row in &report.rows {
         let estimate = pf_core::memory_budget::estimated_peak_bytes(
             row.fluid_particles,
             row.boundary_particles,
+            solver.bytes_per_unknown(),
         ) as f64
             / f64::from(1u32 << 20);
         let peak = row.peak_rss_mib.expect("perf measures the peak");
         let ratio = estimate / peak;
         assert!(
             (0.8..=1.2).contains(&ratio),
-            "{} on {} threads: estimate {estimate:.1} MiB, peak {peak:.1} MiB",
+            "{} with {} on {} threads: estimate {estimate:.1} MiB, peak {peak:.1} MiB",
             row.scene,
+            report.solver,
             row.threads
         );
     }

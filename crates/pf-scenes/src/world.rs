@@ -108,25 +108,36 @@ fn obstacle_solids(scene: &Scene) -> Result<Vec<Arc<Obstacle>>, SceneError> {
 
 /// The simulation of `scene` taken up at a saved start state (docs/design.md §5.13): the
 /// scene gives the scheme and the obstacles' solids, the state the particles, the grid and
-/// the time, so that the next step is the one the state was saved before, bit for bit.
-pub fn resume(scene: &Scene, state: StartState) -> Result<Stepper, SceneError> {
+/// the time, so that the next step is the one the state was saved before, bit for bit. The
+/// memory check counts the state's particles and `solver_bytes` per fluid particle of the
+/// solver's own ([`pf_core::Solver::bytes_per_unknown`]).
+pub fn resume(scene: &Scene, state: StartState, solver_bytes: u64) -> Result<Stepper, SceneError> {
+    let setup = |reason| SceneError::Setup {
+        origin: scene.origin.clone(),
+        reason,
+    };
+    let (fluid, boundary) = (state.fluid.len(), state.boundary.len());
+    pf_core::memory_budget::check(fluid, boundary, solver_bytes).map_err(setup)?;
     let obstacles = obstacle_solids(scene)?;
     let regions: Vec<Arc<dyn Region>> = obstacles
         .into_iter()
         .map(|o| o as Arc<dyn Region>)
         .collect();
-    let stepper = Stepper::resume(scheme_of(scene), state).map_err(|reason| SceneError::Setup {
-        origin: scene.origin.clone(),
-        reason,
-    })?;
+    let stepper = Stepper::resume(scheme_of(scene), state).map_err(setup)?;
     Ok(stepper.with_obstacles(regions))
 }
 
 impl World {
     /// Generates the particles of a validated scene; only what the scene holds is built.
     pub fn build(scene: &Scene) -> Result<Self, SceneError> {
+        Self::build_for(scene, 0)
+    }
+
+    /// [`World::build`] for a solver that keeps `solver_bytes` per fluid particle of its own
+    /// ([`pf_core::Solver::bytes_per_unknown`]), which the memory check counts.
+    pub fn build_for(scene: &Scene, solver_bytes: u64) -> Result<Self, SceneError> {
         let r = scene.particle_radius;
-        check_memory(scene)?;
+        check_memory(scene, solver_bytes)?;
         let mut boundary = wall_box(scene)
             .map(|c| sample_box_walls(&c, r))
             .unwrap_or_default();
@@ -184,7 +195,7 @@ fn wall_box(scene: &Scene) -> Option<BoxSpec> {
 /// Refuses a scene whose particles would not fit in the memory available, counted before any
 /// is made: every block's lattice (an obstacle only removes points) and listed point, and
 /// the container's walls (an obstacle's surface samples, made later, are not counted).
-fn check_memory(scene: &Scene) -> Result<(), SceneError> {
+fn check_memory(scene: &Scene, solver_bytes: u64) -> Result<(), SceneError> {
     let r = scene.particle_radius;
     let lattice = |b: &FluidBlock| match scene.mass {
         MassSpec::Lattice => lattice_counts(b, r).iter().product::<usize>(),
@@ -192,7 +203,7 @@ fn check_memory(scene: &Scene) -> Result<(), SceneError> {
     };
     let fluid = scene.fluid_blocks.iter().map(lattice).sum::<usize>() + scene.fluid_points.len();
     let walls = wall_box(scene).map_or(0, |c| box_wall_count(&c, r));
-    pf_core::memory_budget::check(fluid, walls).map_err(|reason| SceneError::Setup {
+    pf_core::memory_budget::check(fluid, walls, solver_bytes).map_err(|reason| SceneError::Setup {
         origin: scene.origin.clone(),
         reason,
     })

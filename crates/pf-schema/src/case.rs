@@ -27,6 +27,10 @@ pub struct SolverInfo {
     pub accelerator: Option<String>,
     /// The accelerator's parameters.
     pub accelerator_params: BTreeMap<String, String>,
+    /// Bytes the solver keeps per fluid particle beyond the step's own buffers (an
+    /// accelerator's history), counted by the memory check; 0 in results written before.
+    #[serde(default)]
+    pub bytes_per_particle: u64,
 }
 
 /// One outer iteration of a logged step (`Task::Iterates`).

@@ -253,6 +253,11 @@ impl Accelerator for Anderson {
         (10 + 2 * self.history.count as u64) * unknowns as u64
     }
 
+    /// The ring buffers `dG` and `dF` (m vectors each) and the last `G` and `F`.
+    fn bytes_per_unknown(&self) -> u64 {
+        (2 * self.params.history as u64 + 2) * std::mem::size_of::<Vec3>() as u64
+    }
+
     fn accelerate(
         &mut self,
         _k: usize,
@@ -299,6 +304,31 @@ mod tests {
 
     fn x(v: f64) -> Vec<Vec3> {
         vec![Vec3::new(v, 0.0, 0.0)]
+    }
+
+    #[test]
+    fn the_memory_it_declares_is_the_history_it_allocates() {
+        let n = 1000;
+        let mut a = Anderson::new(AndersonParams {
+            history: 7,
+            safeguard: true,
+        });
+        a.begin_step(1e-6);
+        let (zero, one) = (vec![Vec3::zeros(); n], vec![Vec3::new(1.0, 0.0, 0.0); n]);
+        for k in 0..3 {
+            let mut next = one.clone();
+            a.accelerate(k, &mut next, &zero, &zero);
+        }
+        let h = &a.history;
+        let vectors = h
+            .delta_g
+            .iter()
+            .chain(&h.delta_f)
+            .chain([&h.last_g, &h.last_f]);
+        let bytes: usize = vectors
+            .map(|v| v.capacity() * std::mem::size_of::<Vec3>())
+            .sum();
+        assert_eq!(bytes as u64, a.bytes_per_unknown() * n as u64);
     }
 
     #[test]

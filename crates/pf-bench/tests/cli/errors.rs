@@ -158,3 +158,50 @@ fn a_scene_too_large_for_the_memory_is_refused_before_it_is_built() {
     );
     assert!(!out.join("summary.json").exists());
 }
+
+/// A scene that fits in the memory without a solver's history but not with Anderson's of
+/// m = 16 (816 bytes per fluid particle; a 1 x 0.5 x 1 m block at r = 3 mm, 2.26 million
+/// fluid particles, under a 3.5 GB address-space limit) is refused before it is built, and
+/// the message's own figures show that the history is what does not fit.
+#[test]
+fn an_accelerator_history_that_does_not_fit_is_refused_before_the_scene_is_built() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("wide.json");
+    std::fs::write(
+        &scene,
+        r#"{"name": "wide", "particle_radius": 0.003,
+            "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
+            "fluid_blocks": [{"min": [0, 0, 0], "max": [1, 0.5, 1]}]}"#,
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    let command = format!(
+        "ulimit -v 3500000 && exec '{}' run '{}' --solver jacobi-1+anderson:m=16 --steps 1 --out '{}'",
+        env!("CARGO_BIN_EXE_pfbench"),
+        scene.display(),
+        out.display()
+    );
+    let o = std::process::Command::new("sh")
+        .args(["-c", &command])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("wide.json"), "{err}");
+    // "... need about E GiB, S GiB of them the solver's own (...), more than the A GiB left"
+    let gib_before = |marker: &str| -> f64 {
+        let head = &err[..err
+            .find(marker)
+            .unwrap_or_else(|| panic!("{marker}: {err}"))];
+        head.trim_end().rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    let estimate = gib_before(" GiB, ");
+    let solver = gib_before(" GiB of them the solver's own");
+    let available = gib_before(" GiB left under");
+    assert!(
+        estimate - solver < available && available < estimate,
+        "{estimate} - {solver} against {available}: {err}"
+    );
+    assert!(!out.join("summary.json").exists());
+}

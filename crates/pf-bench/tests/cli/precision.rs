@@ -63,7 +63,7 @@ fn a_bank_state_resumes_the_original_run_bit_for_bit() {
     let (saved, hash) = pf_schema::read_state(&file).unwrap();
     assert_eq!(hash, states[0]["sha256"].as_str().unwrap());
     let scene = pf_scenes::parse(&saved.scene, "state").unwrap();
-    let mut from_state = pf_scenes::world::resume(&scene, saved.state).unwrap();
+    let mut from_state = pf_scenes::world::resume(&scene, saved.state, 0).unwrap();
     let original = pf_scenes::parse(TINY, "tiny").unwrap();
     let mut from_start = pf_scenes::World::build(&original)
         .unwrap()
@@ -156,7 +156,7 @@ fn recompute_residual(bank: &Path, out: &Path) {
     let state = bank.join(manifest["scenes"][0]["states"][1]["file"].as_str().unwrap());
     let (saved, _) = pf_schema::read_state(&state).unwrap();
     let scene = pf_scenes::parse(&saved.scene, "state").unwrap();
-    let mut stepper = pf_scenes::world::resume(&scene, saved.state).unwrap();
+    let mut stepper = pf_scenes::world::resume(&scene, saved.state, 0).unwrap();
     let certify = std::fs::read_dir(out.join("cases"))
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -85,7 +85,8 @@ fn stop_rule(stop: Stop, scene: StopRule) -> StopRule {
     }
 }
 
-fn start(case: &Case, env: &Env) -> Result<Start> {
+/// The start state of `case` for a solver that keeps `solver_bytes` per fluid particle.
+fn start(case: &Case, env: &Env, solver_bytes: u64) -> Result<Start> {
     let (mut scene, scene_file) = scene::load(&case.scene)?;
     case.overrides.apply(&mut scene);
     pf_scenes::validate::validate(&scene).map_err(|e| e.in_scene(&scene.origin))?;
@@ -94,10 +95,10 @@ fn start(case: &Case, env: &Env) -> Result<Start> {
         SceneSource::State(path) => {
             let (saved, _) = read_state(path)?;
             env.pool
-                .install(|| pf_scenes::world::resume(&scene, saved.state))?
+                .install(|| pf_scenes::world::resume(&scene, saved.state, solver_bytes))?
         }
         _ => {
-            let world = World::build(&scene)?;
+            let world = World::build_for(&scene, solver_bytes)?;
             env.pool.install(|| world.into_stepper())?
         }
     };
@@ -133,7 +134,7 @@ pub(crate) fn execute(case: &Case, env: &Env, observer: &mut dyn Observer) -> Re
         Task::Iterates { lead_solver, .. } => Some(build_solver(env.registry, lead_solver)?.1),
         _ => None,
     };
-    let mut start = start(case, env)?;
+    let mut start = start(case, env, solver.bytes_per_unknown())?;
     let mut log;
     let mut bank = None;
     let observer: &mut dyn Observer = match &case.task {

@@ -31,6 +31,7 @@ pub(crate) fn build_solver(registry: &Registry, spec: &str) -> Result<(SolverInf
             .as_ref()
             .map(params)
             .unwrap_or_default(),
+        bytes_per_particle: solver.bytes_per_unknown(),
     };
     Ok((info, solver))
 }

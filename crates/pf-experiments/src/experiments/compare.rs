@@ -571,6 +571,7 @@ fn unresolved(summary: &CaseSummary) -> pf_schema::SolverInfo {
         backend_params: Default::default(),
         accelerator: None,
         accelerator_params: Default::default(),
+        bytes_per_particle: 0,
     }
 }
 

@@ -319,7 +319,11 @@ fn row_of(
         peak_rss_mib: peak,
         bytes_per_fluid_particle: peak.map(|m| m * 1024.0 * 1024.0 / n),
         estimated_peak_mib: Some(
-            estimated_peak_bytes(first.fluid_particles, first.boundary_particles) as f64
+            estimated_peak_bytes(
+                first.fluid_particles,
+                first.boundary_particles,
+                first.solver.as_ref().map_or(0, |s| s.bytes_per_particle),
+            ) as f64
                 / f64::from(1u32 << 20),
         ),
         speedup_vs_1_thread: None,
