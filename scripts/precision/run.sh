@@ -17,8 +17,10 @@
 # side studies below), LARGE (default 0; 1: the 128k double dam break and the 298k
 # obstacle scene, below), PFBENCH (the binary). The committed result: the defaults with
 # SITTING2=0 (the 30k dam break at its eight states), its second sitting from an earlier run
-# with BANK_TIMES=0.15,0.5,1.0, then SIZES=88k BANK_TIMES=0.15,0.5, then STUDIES=1
-# SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k scene; the 298k one is not committed).
+# with BANK_TIMES=0.15,0.5,1.0; then SIZES=88k REPEAT=1 SITTING2=0 (the 88k dam break at its
+# eight states, one trial), its second sitting from an earlier run with BANK_TIMES=0.15,0.5;
+# then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k scene; the 298k one
+# is not committed).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
