@@ -120,63 +120,21 @@ fn an_unwritable_output_directory_is_a_one_line_error() {
     }
 }
 
-/// A scene too large for the memory left under a 6 GB address-space limit (a 1 x 0.5 x 1 m
-/// block at r = 1 mm: 62 million fluid particles) is refused before its particles are
-/// made, with exit code 1 and the figures, never an allocation failure's abort; and no
-/// result is written.
-#[test]
-fn a_scene_too_large_for_the_memory_is_refused_before_it_is_built() {
+/// Runs `pfbench run` on a 1 x 0.5 x 1 m block at radius `r` in a unit box, with `args`,
+/// under an address-space limit of `kib`: asserts a one-line refusal with exit code 1 that
+/// names the scene file and leaves no result, and returns the message.
+fn refused_for_memory(r: f64, kib: u64, args: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
-    let big = dir.path().join("big.json");
-    std::fs::write(
-        &big,
-        r#"{"name": "big", "particle_radius": 0.001,
-            "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
-            "fluid_blocks": [{"min": [0, 0, 0], "max": [1, 0.5, 1]}]}"#,
-    )
-    .unwrap();
+    let scene = dir.path().join("block.json");
+    let json = format!(
+        r#"{{"name": "block", "particle_radius": {r},
+            "container": {{"min": [0, 0, 0], "max": [1, 1, 1]}},
+            "fluid_blocks": [{{"min": [0, 0, 0], "max": [1, 0.5, 1]}}]}}"#
+    );
+    std::fs::write(&scene, json).unwrap();
     let out = dir.path().join("o");
     let command = format!(
-        "ulimit -v 6000000 && exec '{}' run '{}' --steps 1 --out '{}'",
-        env!("CARGO_BIN_EXE_pfbench"),
-        big.display(),
-        out.display()
-    );
-    let o = std::process::Command::new("sh")
-        .args(["-c", &command])
-        .output()
-        .unwrap();
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("big.json"), "{err}");
-    // 499 x 249 x 499 lattice points (round(L / 2r) - 1 per axis).
-    assert!(err.contains("62001249 fluid"), "{err}");
-    assert!(
-        err.contains("GiB left under the address-space limit"),
-        "{err}"
-    );
-    assert!(!out.join("summary.json").exists());
-}
-
-/// A scene that fits in the memory without a solver's history but not with Anderson's of
-/// m = 16 (816 bytes per fluid particle; a 1 x 0.5 x 1 m block at r = 3 mm, 2.26 million
-/// fluid particles, under a 3.5 GB address-space limit) is refused before it is built, and
-/// the message's own figures show that the history is what does not fit.
-#[test]
-fn an_accelerator_history_that_does_not_fit_is_refused_before_the_scene_is_built() {
-    let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("wide.json");
-    std::fs::write(
-        &scene,
-        r#"{"name": "wide", "particle_radius": 0.003,
-            "container": {"min": [0, 0, 0], "max": [1, 1, 1]},
-            "fluid_blocks": [{"min": [0, 0, 0], "max": [1, 0.5, 1]}]}"#,
-    )
-    .unwrap();
-    let out = dir.path().join("o");
-    let command = format!(
-        "ulimit -v 3500000 && exec '{}' run '{}' --solver jacobi-1+anderson:m=16 --steps 1 --out '{}'",
+        "ulimit -v {kib} && exec '{}' run '{}' {args} --steps 1 --out '{}'",
         env!("CARGO_BIN_EXE_pfbench"),
         scene.display(),
         out.display()
@@ -188,7 +146,33 @@ fn an_accelerator_history_that_does_not_fit_is_refused_before_the_scene_is_built
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("wide.json"), "{err}");
+    assert!(err.contains("block.json"), "{err}");
+    assert!(!out.join("summary.json").exists());
+    err
+}
+
+/// A scene too large for the memory left under a 6 GB address-space limit (a 1 x 0.5 x 1 m
+/// block at r = 1 mm: 62 million fluid particles) is refused before its particles are
+/// made, with exit code 1 and the figures, never an allocation failure's abort; and no
+/// result is written.
+#[test]
+fn a_scene_too_large_for_the_memory_is_refused_before_it_is_built() {
+    let err = refused_for_memory(0.001, 6_000_000, "");
+    // 499 x 249 x 499 lattice points (round(L / 2r) - 1 per axis).
+    assert!(err.contains("62001249 fluid"), "{err}");
+    assert!(
+        err.contains("GiB left under the address-space limit"),
+        "{err}"
+    );
+}
+
+/// A scene that fits in the memory without a solver's history but not with Anderson's of
+/// m = 16 (816 bytes per fluid particle; a 1 x 0.5 x 1 m block at r = 3 mm, 2.26 million
+/// fluid particles, under a 3.5 GB address-space limit) is refused before it is built, and
+/// the message's own figures show that the history is what does not fit.
+#[test]
+fn an_accelerator_history_that_does_not_fit_is_refused_before_the_scene_is_built() {
+    let err = refused_for_memory(0.003, 3_500_000, "--solver jacobi-1+anderson:m=16");
     // "... need about E GiB, S GiB of them the solver's own (...), more than the A GiB left"
     let gib_before = |marker: &str| -> f64 {
         let head = &err[..err
@@ -203,5 +187,4 @@ fn an_accelerator_history_that_does_not_fit_is_refused_before_the_scene_is_built
         estimate - solver < available && available < estimate,
         "{estimate} - {solver} against {available}: {err}"
     );
-    assert!(!out.join("summary.json").exists());
 }
