@@ -106,24 +106,28 @@ fn obstacle_solids(scene: &Scene) -> Result<Vec<Arc<Obstacle>>, SceneError> {
         .collect()
 }
 
+/// The core's refusal to set up `scene`, naming the scene.
+fn setup_error(scene: &Scene) -> impl Fn(SetupError) -> SceneError + '_ {
+    |reason| SceneError::Setup {
+        origin: scene.origin.clone(),
+        reason,
+    }
+}
+
 /// The simulation of `scene` taken up at a saved start state (docs/design.md §5.13): the
 /// scene gives the scheme and the obstacles' solids, the state the particles, the grid and
 /// the time, so that the next step is the one the state was saved before, bit for bit. The
 /// memory check counts the state's particles and `solver_bytes` per fluid particle of the
 /// solver's own ([`pf_core::Solver::bytes_per_unknown`]).
 pub fn resume(scene: &Scene, state: StartState, solver_bytes: u64) -> Result<Stepper, SceneError> {
-    let setup = |reason| SceneError::Setup {
-        origin: scene.origin.clone(),
-        reason,
-    };
     let (fluid, boundary) = (state.fluid.len(), state.boundary.len());
-    pf_core::memory_budget::check(fluid, boundary, solver_bytes).map_err(setup)?;
+    pf_core::memory_budget::check(fluid, boundary, solver_bytes).map_err(setup_error(scene))?;
     let obstacles = obstacle_solids(scene)?;
     let regions: Vec<Arc<dyn Region>> = obstacles
         .into_iter()
         .map(|o| o as Arc<dyn Region>)
         .collect();
-    let stepper = Stepper::resume(scheme_of(scene), state).map_err(setup)?;
+    let stepper = Stepper::resume(scheme_of(scene), state).map_err(setup_error(scene))?;
     Ok(stepper.with_obstacles(regions))
 }
 
@@ -146,10 +150,7 @@ impl World {
             boundary.extend(poisson_disk(&o.parts, r, 0x5eed + index as u64));
         }
         let (x, v) = fluid_particles(scene, &obstacles)?;
-        let fluid = Fluid::new(x, v).map_err(|reason| SceneError::Setup {
-            origin: scene.origin.clone(),
-            reason,
-        })?;
+        let fluid = Fluid::new(x, v).map_err(setup_error(scene))?;
         Ok(Self {
             scheme: scheme_of(scene),
             fluid,
@@ -203,10 +204,7 @@ fn check_memory(scene: &Scene, solver_bytes: u64) -> Result<(), SceneError> {
     };
     let fluid = scene.fluid_blocks.iter().map(lattice).sum::<usize>() + scene.fluid_points.len();
     let walls = wall_box(scene).map_or(0, |c| box_wall_count(&c, r));
-    pf_core::memory_budget::check(fluid, walls, solver_bytes).map_err(|reason| SceneError::Setup {
-        origin: scene.origin.clone(),
-        reason,
-    })
+    pf_core::memory_budget::check(fluid, walls, solver_bytes).map_err(setup_error(scene))
 }
 
 /// The fluid's positions and velocities: the blocks' lattice points clear of every obstacle
