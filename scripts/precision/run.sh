@@ -19,8 +19,7 @@
 # SITTING2=0 (the 30k dam break at its eight states), its second sitting from an earlier run
 # with BANK_TIMES=0.15,0.5,1.0; then SIZES=88k REPEAT=1 SITTING2=0 (the 88k dam break at its
 # eight states, one trial), its second sitting from an earlier run with BANK_TIMES=0.15,0.5;
-# then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k scene; the 298k one
-# is not committed).
+# then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k and 298k scenes).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
