@@ -46,11 +46,11 @@ for size in $SIZES; do
     [ "$SITTING2" = 1 ] && precision "$bank" "${out}_sitting2" "$formulation" 1
   done
 done
-# The side studies (STUDIES=1): the centered formulation on the 30k state at 0.15 s, the
+# The side studies (STUDIES=1): the centered formulation on the eight 30k states, the
 # process's CPU time on 1 and 2 threads, and the damped relaxation s_j = gamma n_j.
 if [ "${STUDIES:-0}" = 1 ]; then
   b=results/precision/bank_30k
-  "$PFBENCH" precision "$b" --times 0.15 --formulations centered --relaxations none,neighbor_count \
+  "$PFBENCH" precision "$b" --formulations centered --relaxations none,neighbor_count \
     --solvers jacobi-1,cg-1,ldlt,chebyshev,chebyshev:rho=adaptive,jacobi-1+anderson --repeat 1 \
     --out results/precision/dam_break_30k_centered --resume --quiet
   for t in 1 2; do
