@@ -15,11 +15,13 @@
 # (default "selection"), BANK_TIMES (default: the bank's eight), REPEAT (default 3),
 # SOLVERS, SITTING2 (default 1: the second sitting; 0: none), STUDIES (default 0; 1: the
 # side studies below), LARGE (default 0; 1: the 128k double dam break and the 298k
-# obstacle scene, below), PFBENCH (the binary). The committed result: the defaults with
+# obstacle scene, below), TRIALS88 (default 0; 1: three trials at four 88k states, below),
+# PFBENCH (the binary). The committed result: the defaults with
 # SITTING2=0 (the 30k dam break at its eight states), its second sitting from an earlier run
 # with BANK_TIMES=0.15,0.5,1.0; then SIZES=88k REPEAT=1 SITTING2=0 (the 88k dam break at its
 # eight states, one trial), its second sitting from an earlier run with BANK_TIMES=0.15,0.5;
-# then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k and 298k scenes).
+# then STUDIES=1 SITTING2=0, then LARGE=1 SIZES= SITTING2=0 (the 128k and 298k scenes), then
+# TRIALS88=1 SIZES= SITTING2=0 with PFBENCH set to a build of the 88k report's commit.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PFBENCH=${PFBENCH:-target/release/pfbench}
@@ -73,6 +75,16 @@ if [ "${LARGE:-0}" = 1 ]; then
     "$PFBENCH" precision "results/precision/bank_$1" --relaxations none,neighbor_count \
       --solvers "$large" --repeat 1 --out "results/precision/$2_selection" --resume --quiet
   done
+fi
+# Three interleaved trials at the 88k dam break's first four states (TRIALS88=1), for the
+# spread its one trial does not show. The bank's states come out the same only from a
+# build that writes them bit for bit (bank.json's hashes tell); the committed result was
+# measured with the build of the one-trial report.
+if [ "${TRIALS88:-0}" = 1 ]; then
+  "$PFBENCH" bank bench-scenes/dam_break_88k.json --out results/precision/bank_88k --resume --quiet
+  "$PFBENCH" precision results/precision/bank_88k --times 0.05,0.15,0.3,0.5 \
+    --relaxations none,neighbor_count --solvers "$SOLVERS" --repeat 3 \
+    --out results/precision/dam_break_88k_selection_trials3 --resume --quiet
 fi
 # The pages without links to the uncommitted cases: each page is written with its cases
 # moved out of the result directory, and moved back.
