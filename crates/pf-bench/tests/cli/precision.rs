@@ -5,7 +5,7 @@
 use std::ops::ControlFlow;
 use std::path::Path;
 
-use crate::common::{json, pfbench, stderr};
+use crate::common::{json, pfbench, root, stderr};
 
 /// A dam break of about 300 particles with relaxation `none` (a contracting iteration).
 const TINY: &str = r#"{
@@ -206,4 +206,26 @@ fn assert_contraction_without_the_exact_solve(bank: &Path, dir: &Path, with: &se
         report["problems"][0]["contraction"].as_f64().unwrap(),
     );
     assert!(a > 0.0 && a < 1.0 && (a - b).abs() <= 1e-6 * a, "{a} {b}");
+}
+
+/// The committed 30k bank's first state (0.05 s, 25 steps of the 30k dam break) comes out
+/// of this build with the manifest's SHA-256: the committed banks stay reproducible.
+#[test]
+fn the_committed_30k_banks_first_state_comes_out_bit_for_bit() {
+    let root = root();
+    let committed = json(&root.join("results/precision/bank_30k/bank.json"));
+    let first = &committed["scenes"][0]["states"][0];
+    assert_eq!(first["requested_s"].as_f64(), Some(0.05));
+    let dir = tempfile::tempdir().unwrap();
+    let (scene, out) = (
+        root.join("bench-scenes/dam_break_30k.json"),
+        dir.path().join("b"),
+    );
+    let (s, o) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    run_ok(&["bank", s, "--times", "0.05", "--out", o, "--quiet"]);
+    let written = json(&out.join("bank.json"));
+    assert_eq!(
+        written["scenes"][0]["states"][0]["sha256"], first["sha256"],
+        "the 30k bank's state at 0.05 s differs from the committed one"
+    );
 }
