@@ -114,8 +114,8 @@ impl Scheme {
     /// Fluid particle mass `m = rho0 V`, `V = 0.8 d^3` or the particle volume of the `volume`
     /// convention (docs/design.md eqs. 2.1, 2.1a).
     pub fn particle_mass(&self) -> f64 {
-        // The lattice product in the order the first results were computed with, so that
-        // their banks' states come out bit for bit.
+        // `(rho0 * 0.8) * d^3`, the order the committed banks were written with: another
+        // order changes the mass's last bit, and with it every state after the first step.
         match self.particle_volume {
             Some(volume) => self.rest_density * volume,
             None => self.rest_density * 0.8 * self.spacing().powi(3),
