@@ -34,9 +34,9 @@ SITTING2=${SITTING2:-1}
 # The Table 1 solvers, the sweep's best rho at 30k (results/accelerators/rho_dam_break_30k)
 # beside the paper's 0.925, adaptive rho, Anderson.
 SOLVERS=${SOLVERS:-diagonal,jacobi,jacobi-1,cg,cg-1,ldlt,chebyshev,chebyshev:rho=0.89,chebyshev:rho=adaptive,jacobi-1+anderson}
-precision() { # precision BANK OUT FORMULATION REPEAT
+precision() { # precision BANK OUT FORMULATION REPEAT [OPTION...]
   "$PFBENCH" precision "$1" --formulations "$3" --relaxations none,neighbor_count \
-    --solvers "$SOLVERS" --repeat "$4" --out "$2" --resume --quiet
+    --solvers "$SOLVERS" --repeat "$4" --out "$2" --resume --quiet "${@:5}"
 }
 for size in $SIZES; do
   bank=results/precision/bank_$size
@@ -77,14 +77,12 @@ if [ "${LARGE:-0}" = 1 ]; then
   done
 fi
 # Three interleaved trials at the 88k dam break's first four states (TRIALS88=1), for the
-# spread its one trial does not show. The bank's states come out the same only from a
-# build that writes them bit for bit (bank.json's hashes tell); the committed result was
-# measured with the build of the one-trial report.
+# spread its one trial does not show; the committed result was measured with the build of
+# the one-trial report (bank.json's hashes tell whether the states came out the same).
 if [ "${TRIALS88:-0}" = 1 ]; then
   "$PFBENCH" bank bench-scenes/dam_break_88k.json --out results/precision/bank_88k --resume --quiet
-  "$PFBENCH" precision results/precision/bank_88k --times 0.05,0.15,0.3,0.5 \
-    --relaxations none,neighbor_count --solvers "$SOLVERS" --repeat 3 \
-    --out results/precision/dam_break_88k_selection_trials3 --resume --quiet
+  precision results/precision/bank_88k results/precision/dam_break_88k_selection_trials3 \
+    selection 3 --times 0.05,0.15,0.3,0.5
 fi
 # The pages without links to the uncommitted cases: each page is written with its cases
 # moved out of the result directory, and moved back.
